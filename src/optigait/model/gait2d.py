@@ -1,0 +1,222 @@
+"""The gait2d model assembled into CasADi Functions with named inputs and outputs.
+
+State x = [q (9), qdot (9), lce (16, Lceopt), a (16)] (50), control u = 16 excitations.
+The main interface is the implicit dynamics ``implicit(x, xdot, u) -> residual`` (50):
+
+    residual = [ qdot_x - qdot                          (9, rad/s or m/s)
+                 M(q) qdd + c(q, qdot) - Q(q, qdot, lce)  (9, N or N m)
+                 F_SEE - (a F_FL F_FV + F_PEE + damping)  (16, Fmax)
+                 adot - (u - a)(c1 u + c2) ]              (16, 1/s)
+
+which is zero exactly when (x, xdot, u) obeys the model. Everything else (explicit dynamics,
+kinematics, forces, moments) is derived from the same expressions, so they cannot disagree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import casadi as ca
+import numpy as np
+
+from . import contact as contact_law
+from . import muscles as mus
+from .parameters import Parameters, load_parameters
+from .passive import passive_moment
+from .skeleton import COORDINATE_UNITS, COORDINATES, JOINTS, NQ, Skeleton
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """Switches for verification: a model without some force elements."""
+
+    muscles: bool = True
+    contact: bool = True
+    passive_joints: bool = True
+
+
+class Model:
+    """gait2d: skeleton + 16 muscles + 2x10 contact elements, as CasADi Functions."""
+
+    def __init__(self, params: Parameters | None = None, options: ModelOptions | None = None):
+        self.params = params if params is not None else load_parameters()
+        self.options = options if options is not None else ModelOptions()
+        self.muscle = mus.MuscleArrays.from_parameters(self.params)
+        self.n_muscles = len(self.params.muscles)
+        self.nq = NQ
+        self.nx = 2 * NQ + 2 * self.n_muscles
+        self.nu = self.n_muscles
+        self._build()
+
+    # ----------------------------------------------------------------- names and layout
+    @property
+    def coordinate_names(self) -> list[str]:
+        return list(COORDINATES)
+
+    @property
+    def muscle_names(self) -> list[str]:
+        return self.params.muscle_names
+
+    @property
+    def joint_names(self) -> list[str]:
+        return list(JOINTS)
+
+    @property
+    def state_names(self) -> list[str]:
+        m = self.muscle_names
+        return (
+            list(COORDINATES)
+            + [f"{c}_dot" for c in COORDINATES]
+            + [f"lce_{n}" for n in m]
+            + [f"a_{n}" for n in m]
+        )
+
+    @property
+    def state_units(self) -> list[str]:
+        vel = [u + "/s" for u in COORDINATE_UNITS]
+        return list(COORDINATE_UNITS) + vel + ["Lceopt"] * self.n_muscles + ["1"] * self.n_muscles
+
+    @property
+    def control_names(self) -> list[str]:
+        return [f"u_{n}" for n in self.muscle_names]
+
+    def slices(self) -> dict[str, slice]:
+        n, m = self.nq, self.n_muscles
+        return {"q": slice(0, n), "qdot": slice(n, 2 * n), "lce": slice(2 * n, 2 * n + m), "a": slice(2 * n + m, 2 * n + 2 * m)}
+
+    @cached_property
+    def state_mirror(self) -> np.ndarray:
+        """Permutation matrix P with P x = the state with left and right legs swapped."""
+        return _permutation(self._mirror_index_states())
+
+    @cached_property
+    def control_mirror(self) -> np.ndarray:
+        m = self.n_muscles // 2
+        return _permutation(list(range(m, 2 * m)) + list(range(m)))
+
+    def _mirror_index_states(self) -> list[int]:
+        q_idx = [0, 1, 2, 6, 7, 8, 3, 4, 5]
+        m = self.n_muscles // 2
+        mus_idx = list(range(m, 2 * m)) + list(range(m))
+        n = self.nq
+        return q_idx + [n + i for i in q_idx] + [2 * n + i for i in mus_idx] + [2 * n + 2 * m + i for i in mus_idx]
+
+    # ----------------------------------------------------------------- expressions
+    def _build(self) -> None:
+        p, opt, m = self.params, self.options, self.muscle
+        x = ca.SX.sym("x", self.nx)
+        xdot = ca.SX.sym("xdot", self.nx)
+        u = ca.SX.sym("u", self.nu)
+        sl = self.slices()
+        q, qd, lce, a = x[sl["q"]], x[sl["qdot"]], x[sl["lce"]], x[sl["a"]]
+        qdd = xdot[sl["qdot"]]
+        sk = Skeleton(p, q)
+        phi, phidot = q[3:9], qd[3:9]
+
+        lmt = m.l0 - ca.mtimes(m.moment_arms, phi)
+        f_see = m.f_max * mus.see_force(lmt, lce, m)  # N
+        m_muscle = ca.mtimes(m.moment_arms.T, f_see) if opt.muscles else ca.SX.zeros(6)
+        m_passive = ca.vertcat(*[passive_moment(phi[i], phidot[i], p.joints[j.rsplit("_", 1)[0]]) for i, j in enumerate(JOINTS)])
+        if not opt.passive_joints:
+            m_passive = ca.SX.zeros(6)
+        moments = m_muscle + m_passive
+
+        points, fx_el, fy_el = {}, {}, {}
+        q_contact = ca.SX.zeros(NQ)
+        grf = []
+        for side in ("r", "l"):
+            pts = [sk.legs[side].foot_point(loc) for loc in p.contact.points]
+            points[side] = ca.horzcat(*pts)
+            fxs, fys = [], []
+            for pt in pts:
+                jac = ca.jacobian(pt, q)
+                vel = ca.mtimes(jac, qd)
+                fx, fy = contact_law.element_force(pt[1], vel[0], vel[1], p.contact)
+                if not opt.contact:
+                    fx, fy = 0 * fx, 0 * fy
+                q_contact += ca.mtimes(jac.T, ca.vertcat(fx, fy))
+                fxs.append(fx)
+                fys.append(fy)
+            fx_el[side], fy_el[side] = ca.vertcat(*fxs), ca.vertcat(*fys)
+            grf += [ca.sum1(fx_el[side]), ca.sum1(fy_el[side])]
+        grf = ca.vertcat(*grf)
+
+        q_gen = ca.vertcat(ca.SX.zeros(3), moments) + q_contact
+        inertial = sk.inertial_forces(qd, qdd, p.gravity)
+        r_kin = xdot[sl["q"]] - qd
+        r_dyn = inertial - q_gen
+        lcedot = xdot[sl["lce"]]
+        r_mus = mus.contraction_residual(a, lce, lcedot, lmt, m)
+        r_act = xdot[sl["a"]] - mus.activation_rate(u, a, m)
+        residual = ca.vertcat(r_kin, r_dyn, r_mus, r_act)
+
+        self.implicit = ca.Function(
+            "implicit", [x, xdot, u], [residual], ["x", "xdot", "u"], ["residual"]
+        )
+
+        # explicit dynamics: qdd from M qdd = Q - c, lcedot from the contraction equation
+        mass = ca.jacobian(inertial, qdd)
+        bias = ca.substitute(inertial, qdd, ca.SX.zeros(NQ)) - q_gen
+        qdd_explicit = ca.solve(mass, -bias)
+        lcedot_explicit = mus.contraction_velocity(a, lce, lmt, m)
+        xdot_explicit = ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m))
+        self.explicit = ca.Function("explicit", [x, u], [xdot_explicit], ["x", "u"], ["xdot"])
+        self.mass_matrix = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
+
+        kin_out = {
+            "hip": sk.hip,
+            "shoulder": sk.hip + ca.vertcat(-ca.sin(q[2]), ca.cos(q[2])) * p.segments["trunk"].length,
+            "com": sk.centre_of_mass(),
+        }
+        for side in ("r", "l"):
+            leg = sk.legs[side]
+            kin_out[f"knee_{side}"] = leg.knee
+            kin_out[f"ankle_{side}"] = leg.ankle
+            kin_out[f"heel_{side}"] = leg.foot_point((p.contact.heel_x, p.contact.sole_y))
+            kin_out[f"toe_{side}"] = leg.foot_point((p.contact.toe_x, p.contact.sole_y))
+            kin_out[f"contact_points_{side}"] = points[side]
+        self.kinematics = ca.Function("kinematics", [q], list(kin_out.values()), ["q"], list(kin_out))
+
+        self.ground_reaction = ca.Function(
+            "ground_reaction",
+            [x],
+            [grf, fx_el["r"], fy_el["r"], fx_el["l"], fy_el["l"]],
+            ["x"],
+            ["grf", "fx_r", "fy_r", "fx_l", "fy_l"],
+        )
+        self.joint_moments = ca.Function(
+            "joint_moments", [x], [moments, m_muscle, m_passive], ["x"], ["total", "muscle", "passive"]
+        )
+        self.muscle_forces = ca.Function("muscle_forces", [x], [f_see], ["x"], ["force"])
+        self.muscle_tendon_lengths = ca.Function("muscle_tendon_lengths", [q], [lmt], ["q"], ["lmt"])
+        self.energy = ca.Function("energy", [q, qd], [sk.energy(qd, p.gravity)], ["q", "qdot"], ["energy"])
+
+    # ----------------------------------------------------------------- helpers
+    def mirror_state(self, x) -> np.ndarray:
+        return self.state_mirror @ np.asarray(x, dtype=float)
+
+    def mirror_control(self, u) -> np.ndarray:
+        return self.control_mirror @ np.asarray(u, dtype=float)
+
+    def summary(self) -> str:
+        p = self.params
+        jac = self.implicit.jacobian()
+        lines = [
+            f"model {p.name} (parameters {p.digest()}, from {p.source})",
+            f"  body mass {p.body_mass:.2f} kg, weight {p.body_weight:.1f} N, gravity {p.gravity} m/s^2",
+            f"  {self.nq} coordinates: {', '.join(self.coordinate_names)}",
+            f"  {self.n_muscles} muscles: {', '.join(self.muscle_names)}",
+            f"  {2 * p.contact.n_elements} contact elements ({p.contact.n_elements} per foot), "
+            f"stiffness {p.contact.stiffness:.3g} N/m^3, friction mu {p.contact.friction_coefficient}",
+            f"  states {self.nx}, controls {self.nu}; implicit residual {self.implicit.n_instructions()} instructions, "
+            f"Jacobian functions {jac.n_out()} outputs",
+        ]
+        return "\n".join(lines)
+
+
+def _permutation(index: list[int]) -> np.ndarray:
+    n = len(index)
+    perm = np.zeros((n, n))
+    perm[np.arange(n), index] = 1.0
+    return perm

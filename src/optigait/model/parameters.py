@@ -1,0 +1,454 @@
+"""Model parameters: typed, validated, in SI units, read from a TOML parameter file.
+
+The package ships ``data/gait2d_2010.toml``; any other file with the same layout builds a
+modified model without code changes. Programmatic changes (a weaker muscle, a heavier body)
+go through :meth:`Parameters.with_muscle` and :meth:`Parameters.scaled_body_mass`, which
+return new objects: parameters are immutable so a built model can never drift from the
+parameters it reports.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from .units import to_si
+
+SIDES = ("r", "l")
+SEGMENT_NAMES = ("trunk", "thigh", "shank", "foot")
+JOINT_NAMES = ("hip", "knee", "ankle")
+MUSCLE_GROUPS = (
+    "iliopsoas",
+    "glutei",
+    "hamstrings",
+    "rectus",
+    "vasti",
+    "gastroc",
+    "soleus",
+    "tibialis_ant",
+)
+
+DEFAULT_FILE = "gait2d_2010.toml"
+
+
+class ParameterError(ValueError):
+    """A parameter file or value is invalid; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Segment:
+    mass: float  # kg
+    inertia: float  # kg m^2 about the CoM
+    com_x: float  # m, segment frame
+    com_y: float  # m, segment frame
+    length: float  # m, proximal to distal joint (trunk, foot: not used in dynamics)
+
+
+@dataclass(frozen=True)
+class JointPassive:
+    phi_min: float  # rad
+    phi_max: float  # rad
+    k_rom: float  # N m/rad
+    transition: float  # rad
+    damping: float  # N m s/rad
+    k_lin: float  # N m/rad
+    phi_lin: float  # rad
+
+
+@dataclass(frozen=True)
+class MuscleModel:
+    hill_a: float  # Hill's a/Fmax
+    g_max: float  # eccentric force limit / Fmax
+    v_max: float  # Lceopt/s
+    t_act: float  # s
+    t_deact: float  # s
+    k_pee: float  # Fmax per Lceopt^2 of PEE stretch
+    u_max: float  # SEE strain at Fmax
+    pee_linear: float  # Fmax per m (scaled by Lceopt for the CE-relative PEE stretch)
+    see_linear: float  # Fmax per m
+    ce_damping: float  # Fmax per (Lceopt/s)
+
+    @property
+    def c1(self) -> float:
+        return 1.0 / self.t_act - 1.0 / self.t_deact
+
+    @property
+    def c2(self) -> float:
+        return 1.0 / self.t_deact
+
+
+@dataclass(frozen=True)
+class Muscle:
+    name: str  # group and side, e.g. "vasti_r"
+    f_max: float  # N
+    l_ceopt: float  # m
+    width: float  # relative to l_ceopt
+    pee_slack: float  # relative to l_ceopt
+    see_slack: float  # m
+    l0: float  # m
+    d_hip: float  # m
+    d_knee: float  # m
+    d_ankle: float  # m
+
+    @property
+    def group(self) -> str:
+        return self.name.rsplit("_", 1)[0]
+
+    @property
+    def side(self) -> str:
+        return self.name.rsplit("_", 1)[1]
+
+    @property
+    def volume_weight(self) -> float:
+        """Fmax*Lceopt [N m], proportional to muscle volume (V = Fmax*Lceopt/sigma)."""
+        return self.f_max * self.l_ceopt
+
+
+@dataclass(frozen=True)
+class Contact:
+    stiffness: float  # N/m^3
+    damping: float  # s/m
+    friction_coefficient: float
+    friction_velocity: float  # m/s
+    penetration_smoothing: float  # m
+    heel_x: float  # m, foot frame
+    toe_x: float  # m, foot frame
+    sole_y: float  # m, foot frame
+    n_elements: int
+
+    @property
+    def points(self) -> list[tuple[float, float]]:
+        """Element positions in the foot frame, evenly spaced from heel to toe."""
+        n = self.n_elements
+        if n == 1:
+            return [(0.5 * (self.heel_x + self.toe_x), self.sole_y)]
+        step = (self.toe_x - self.heel_x) / (n - 1)
+        return [(self.heel_x + i * step, self.sole_y) for i in range(n)]
+
+
+@dataclass(frozen=True)
+class Parameters:
+    name: str
+    gravity: float
+    segments: dict[str, Segment]
+    joints: dict[str, JointPassive]
+    muscle_model: MuscleModel
+    muscles: tuple[Muscle, ...]  # 16: right leg then left, groups in MUSCLE_GROUPS order
+    contact: Contact
+    source: str = field(default="", compare=False)
+
+    @property
+    def body_mass(self) -> float:
+        s = self.segments
+        return s["trunk"].mass + 2.0 * (s["thigh"].mass + s["shank"].mass + s["foot"].mass)
+
+    @property
+    def body_weight(self) -> float:
+        return self.body_mass * self.gravity
+
+    @property
+    def muscle_names(self) -> list[str]:
+        return [m.name for m in self.muscles]
+
+    def with_muscle(self, name: str, **changes: float) -> "Parameters":
+        """A copy with some properties of one muscle changed, e.g. ``("vasti_r", f_max=3500)``."""
+        names = self.muscle_names
+        if name not in names:
+            raise ParameterError(f"muscle: unknown muscle {name!r} (allowed: {', '.join(names)})")
+        allowed = {f.name for f in fields(Muscle)} - {"name"}
+        for key in changes:
+            if key not in allowed:
+                raise ParameterError(
+                    f"muscle {name}: unknown property {key!r} (allowed: {', '.join(sorted(allowed))})"
+                )
+        new = tuple(dataclasses.replace(m, **changes) if m.name == name else m for m in self.muscles)
+        out = dataclasses.replace(self, muscles=new)
+        validate(out)
+        return out
+
+    def scaled_body_mass(self, factor: float) -> "Parameters":
+        """A copy with every segment mass and inertia scaled by ``factor``."""
+        segs = {
+            k: dataclasses.replace(s, mass=s.mass * factor, inertia=s.inertia * factor)
+            for k, s in self.segments.items()
+        }
+        out = dataclasses.replace(self, segments=segs)
+        validate(out)
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        d = dataclasses.asdict(self)
+        d.pop("source")
+        return d
+
+    def digest(self) -> str:
+        """A short hash of every number, for checking that a result belongs to this model."""
+        text = json.dumps(self.to_dict(), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# ---------------------------------------------------------------------------------------
+# reading a file
+
+# field -> dimension, per table. The order is the dataclass order.
+_SEGMENT_DIMS = {
+    "mass": "mass",
+    "inertia": "moment of inertia",
+    "com_x": "length",
+    "com_y": "length",
+    "length": "length",
+}
+_JOINT_DIMS = {
+    "phi_min": "angle",
+    "phi_max": "angle",
+    "k_rom": "rotational stiffness",
+    "transition": "angle",
+    "damping": "rotational damping",
+    "k_lin": "rotational stiffness",
+    "phi_lin": "angle",
+}
+_MUSCLE_MODEL_DIMS = {
+    "hill_a": "dimensionless",
+    "g_max": "dimensionless",
+    "v_max": "rate",
+    "t_act": "time",
+    "t_deact": "time",
+    "k_pee": "dimensionless",
+    "u_max": "dimensionless",
+    "pee_linear": "per length",
+    "see_linear": "per length",
+    "ce_damping": "time",
+}
+_MUSCLE_DIMS = {
+    "f_max": "force",
+    "l_ceopt": "length",
+    "width": "dimensionless",
+    "pee_slack": "dimensionless",
+    "see_slack": "length",
+    "l0": "length",
+    "d_hip": "length",
+    "d_knee": "length",
+    "d_ankle": "length",
+}
+_CONTACT_DIMS = {
+    "stiffness": "cubic stiffness",
+    "damping": "per speed",
+    "friction_coefficient": "dimensionless",
+    "friction_velocity": "speed",
+    "penetration_smoothing": "length",
+    "heel_x": "length",
+    "toe_x": "length",
+    "sole_y": "length",
+}
+
+
+def _table(doc: dict, key: str, where: str) -> dict:
+    if key not in doc:
+        raise ParameterError(f"{where}: missing table [{key}]")
+    if not isinstance(doc[key], dict):
+        raise ParameterError(f"{where}: [{key}] must be a table")
+    return doc[key]
+
+
+def _number(raw: Any, path: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        raise ParameterError(f"field '{path}': expected a number, got {raw!r}")
+    if not math.isfinite(raw):
+        raise ParameterError(f"field '{path}': must be finite, got {raw!r}")
+    return float(raw)
+
+
+def _read_row(row: Any, dims: dict[str, str], units: dict, path: str) -> dict[str, float]:
+    """One record of a table whose units are declared once in the table's ``units``."""
+    if not isinstance(row, dict):
+        raise ParameterError(f"field '{path}': must be a table of {', '.join(dims)}")
+    for key in row:
+        if key not in dims:
+            raise ParameterError(f"field '{path}.{key}': unknown field (allowed: {', '.join(dims)})")
+    out = {}
+    for key, dim in dims.items():
+        if key not in row:
+            raise ParameterError(f"field '{path}.{key}': missing")
+        out[key] = _convert(_number(row[key], f"{path}.{key}"), units, key, dim, path)
+    return out
+
+
+def _convert(value: float, units: dict, key: str, dim: str, path: str) -> float:
+    table = path.split(".")[0]
+    if key not in units:
+        raise ParameterError(f"field '{table}.units.{key}': missing (the unit of {key})")
+    try:
+        return to_si(value, str(units[key]), dim)
+    except ValueError as exc:
+        raise ParameterError(f"field '{table}.units.{key}': {exc}") from None
+
+
+def _units(tab: dict, name: str) -> dict:
+    units = tab.get("units")
+    if not isinstance(units, dict):
+        raise ParameterError(f"field '{name}.units': missing (a table naming the unit of each field)")
+    return units
+
+
+def _flat_table(tab: dict, dims: dict[str, str], name: str, extra: tuple[str, ...] = ()) -> dict:
+    units = _units(tab, name)
+    allowed = set(dims) | {"units", "source"} | set(extra)
+    for key in tab:
+        if key not in allowed:
+            raise ParameterError(f"field '{name}.{key}': unknown field (allowed: {', '.join(dims)})")
+    out = {}
+    for key, dim in dims.items():
+        if key not in tab:
+            raise ParameterError(f"field '{name}.{key}': missing")
+        out[key] = _convert(_number(tab[key], f"{name}.{key}"), units, key, dim, name)
+    return out
+
+
+def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
+    """Build and validate parameters from a parsed parameter document."""
+    model = _table(doc, "model", origin)
+    env = _table(doc, "environment", origin)
+    grav = env.get("gravity")
+    if not isinstance(grav, dict) or "value" not in grav or "unit" not in grav:
+        raise ParameterError("field 'environment.gravity': missing (write { value = 9.81, unit = \"m/s^2\" })")
+    try:
+        gravity = to_si(_number(grav["value"], "environment.gravity.value"), str(grav["unit"]), "acceleration")
+    except ValueError as exc:
+        raise ParameterError(f"field 'environment.gravity.unit': {exc}") from None
+
+    seg_tab = _table(doc, "segments", origin)
+    seg_units = _units(seg_tab, "segments")
+    segments = {}
+    for name in SEGMENT_NAMES:
+        if name not in seg_tab:
+            raise ParameterError(f"field 'segments.{name}': missing segment")
+        segments[name] = Segment(**_read_row(seg_tab[name], _SEGMENT_DIMS, seg_units, f"segments.{name}"))
+    _no_unknown(seg_tab, SEGMENT_NAMES, "segments", "segment")
+
+    joint_tab = _table(doc, "joints", origin)
+    joint_units = _units(joint_tab, "joints")
+    joints = {}
+    for name in JOINT_NAMES:
+        if name not in joint_tab:
+            raise ParameterError(f"field 'joints.{name}': missing joint")
+        joints[name] = JointPassive(**_read_row(joint_tab[name], _JOINT_DIMS, joint_units, f"joints.{name}"))
+    _no_unknown(joint_tab, JOINT_NAMES, "joints", "joint")
+
+    mm = MuscleModel(**_flat_table(_table(doc, "muscle_model", origin), _MUSCLE_MODEL_DIMS, "muscle_model"))
+
+    mus_tab = _table(doc, "muscles", origin)
+    mus_units = _units(mus_tab, "muscles")
+    _no_unknown(mus_tab, MUSCLE_GROUPS, "muscles", "muscle")
+    groups = {}
+    for name in MUSCLE_GROUPS:
+        if name not in mus_tab:
+            raise ParameterError(f"field 'muscles.{name}': missing muscle")
+        groups[name] = _read_row(mus_tab[name], _MUSCLE_DIMS, mus_units, f"muscles.{name}")
+    muscles = tuple(
+        Muscle(name=f"{g}_{side}", **groups[g]) for side in SIDES for g in MUSCLE_GROUPS
+    )
+
+    con_tab = _table(doc, "contact", origin)
+    con = _flat_table(con_tab, _CONTACT_DIMS, "contact", extra=("n_elements",))
+    n_el = con_tab.get("n_elements")
+    if isinstance(n_el, bool) or not isinstance(n_el, int) or n_el < 1:
+        raise ParameterError(f"field 'contact.n_elements': must be a whole number >= 1, got {n_el!r}")
+    contact = Contact(n_elements=n_el, **con)
+
+    params = Parameters(
+        name=str(model.get("name", "unnamed")),
+        gravity=gravity,
+        segments=segments,
+        joints=joints,
+        muscle_model=mm,
+        muscles=muscles,
+        contact=contact,
+        source=origin,
+    )
+    validate(params)
+    return params
+
+
+def _no_unknown(tab: dict, known: tuple[str, ...], name: str, what: str) -> None:
+    for key in tab:
+        if key not in known and key not in ("units", "source"):
+            raise ParameterError(f"field '{name}.{key}': unknown {what} (allowed: {', '.join(known)})")
+
+
+def _positive(value: float, path: str) -> None:
+    if not value > 0.0:
+        raise ParameterError(f"field '{path}': must be > 0, got {value!r}")
+
+
+def _nonnegative(value: float, path: str) -> None:
+    if not value >= 0.0:
+        raise ParameterError(f"field '{path}': must be >= 0, got {value!r}")
+
+
+def validate(p: Parameters) -> None:
+    """Physical admissibility; raises ParameterError naming the first bad field."""
+    _positive(p.gravity, "environment.gravity")
+    for name, s in p.segments.items():
+        _positive(s.mass, f"segments.{name}.mass")
+        _positive(s.inertia, f"segments.{name}.inertia")
+        _positive(s.length, f"segments.{name}.length")
+    for name, j in p.joints.items():
+        if not j.phi_min < j.phi_max:
+            raise ParameterError(f"field 'joints.{name}.phi_min': must be below phi_max")
+        for key in ("k_rom", "damping", "k_lin"):
+            _nonnegative(getattr(j, key), f"joints.{name}.{key}")
+        _positive(j.transition, f"joints.{name}.transition")
+    mm = p.muscle_model
+    # ce_damping > 0 keeps the contraction equation solvable for lcedot
+    for key in ("hill_a", "v_max", "t_act", "t_deact", "k_pee", "u_max", "ce_damping"):
+        _positive(getattr(mm, key), f"muscle_model.{key}")
+    for key in ("pee_linear", "see_linear"):
+        _nonnegative(getattr(mm, key), f"muscle_model.{key}")
+    if not mm.g_max > 1.0:
+        raise ParameterError(f"field 'muscle_model.g_max': must be > 1, got {mm.g_max!r}")
+    if not mm.t_act <= mm.t_deact:
+        raise ParameterError("field 'muscle_model.t_act': must not exceed t_deact (c1 = 1/t_act - 1/t_deact >= 0)")
+    for m in p.muscles:
+        where = f"muscles.{m.group}"
+        for key in ("f_max", "l_ceopt", "width", "pee_slack", "see_slack", "l0"):
+            value = getattr(m, key)
+            if not value > 0.0:
+                raise ParameterError(f"field '{where}.{key}' ({m.name}): must be > 0, got {value!r}")
+    c = p.contact
+    for key in ("stiffness", "friction_velocity", "penetration_smoothing"):
+        _positive(getattr(c, key), f"contact.{key}")
+    for key in ("damping", "friction_coefficient"):
+        _nonnegative(getattr(c, key), f"contact.{key}")
+    if not c.toe_x > c.heel_x:
+        raise ParameterError("field 'contact.toe_x': must be ahead of heel_x")
+
+
+def load_parameters(path: str | Path | None = None) -> Parameters:
+    """Read a parameter file; ``None`` reads the packaged gait2d 2010 parameters."""
+    if path is None:
+        res = resources.files("optigait.model").joinpath("data", DEFAULT_FILE)
+        text = res.read_text(encoding="utf-8")
+        origin = f"optigait:{DEFAULT_FILE}"
+    else:
+        path = Path(path)
+        if not path.is_file():
+            raise ParameterError(f"parameter file '{path}': not found")
+        text = path.read_text(encoding="utf-8")
+        origin = str(path)
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"parameter file '{origin}': not valid TOML ({exc})") from None
+    return parameters_from_dict(doc, origin)
+
+
+def default_parameter_text() -> str:
+    """The packaged parameter file, to copy and edit."""
+    return resources.files("optigait.model").joinpath("data", DEFAULT_FILE).read_text(encoding="utf-8")
