@@ -1,0 +1,123 @@
+"""Static equilibria of the model: standing, and isometric muscle states.
+
+Both are solved on the model's own implicit residual with xdot = 0, so they test the same
+equations that collocation will use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .gait2d import Model
+
+
+@dataclass(frozen=True)
+class Standing:
+    x: np.ndarray  # state, velocities zero
+    converged: bool
+    status: str
+    residual_norm: float  # max |implicit residual| at x, xdot = 0, u = a
+
+
+def standing_posture(model: Model, height_guess: float = 0.93) -> Standing:
+    """A quiet-standing state: both feet on the ground, all velocities zero.
+
+    Unknowns: q (trunk_x fixed at 0 because the ground has no preferred horizontal position),
+    lce and a, with u = a. Constraint: the implicit residual vanishes at xdot = 0 (the
+    horizontal force row is left out: with zero velocity friction is zero and the row is
+    identically zero; so are the kinematic and activation rows at zero velocity and u = a,
+    which leaves 8 force and 16 contraction equations). Objective: least squared activation plus a small pull of the joint
+    angles towards upright, which picks one of the many static postures.
+    """
+    sl = model.slices()
+    nq, nm = model.nq, model.n_muscles
+    z = ca.MX.sym("z", nq - 1 + 2 * nm)
+    q = ca.vertcat(0.0, z[: nq - 1])
+    lce = z[nq - 1 : nq - 1 + nm]
+    a = z[nq - 1 + nm :]
+    x = ca.vertcat(q, ca.MX.zeros(nq), lce, a)
+    res = model.implicit(x, ca.MX.zeros(model.nx), a)
+    rows = sl["qdot"].start + 1, sl["lce"].stop
+    keep = list(range(*rows))
+    g = res[keep]
+    objective = ca.sumsqr(a) + 1e-2 * ca.sumsqr(q[2:])
+
+    lb = np.concatenate([[0.5, -0.5], -0.6 * np.ones(6), 0.3 * np.ones(nm), np.zeros(nm)])
+    ub = np.concatenate([[1.2, 0.5], 0.6 * np.ones(6), 1.8 * np.ones(nm), np.ones(nm)])
+    q0 = np.concatenate([[height_guess, 0.0], np.zeros(6)])
+    lmt = np.asarray(model.muscle_tendon_lengths(np.concatenate([[0.0], q0]))).ravel()
+    m = model.muscle
+    lce0 = np.clip((lmt - m.see_slack) / m.l_ceopt, 0.4, 1.7)
+    z0 = np.concatenate([q0, lce0, 0.02 * np.ones(nm)])
+    solver = ca.nlpsol(
+        "standing",
+        "ipopt",
+        {"x": z, "f": objective, "g": g},
+        {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "ipopt.constr_viol_tol": 1e-9},
+    )
+    sol = solver(x0=z0, lbx=lb, ubx=ub, lbg=0.0, ubg=0.0)
+    stats = solver.stats()
+    zs = np.asarray(sol["x"]).ravel()
+    xs = np.concatenate([[0.0], zs[: nq - 1], np.zeros(nq), zs[nq - 1 :]])
+    r = np.asarray(model.implicit(xs, np.zeros(model.nx), xs[sl["a"]])).ravel()
+    return Standing(x=xs, converged=bool(stats["success"]), status=str(stats["return_status"]), residual_norm=float(np.max(np.abs(r))))
+
+
+class IsometricSolver:
+    """CE lengths at which every muscle is in isometric balance, for given q and a: the
+    contraction rows of the implicit residual at xdot = 0, solved by bisection.
+
+    Bisection rather than Newton because with a slack tendon the residual is nearly flat
+    (only the small linear springs act), where Newton steps far out of range; the residual
+    of each muscle depends on its own lce only, so all 16 are bisected at once.
+
+    A muscle-tendon unit shorter than its tendon slack length plus the shortest CE in the
+    bracket cannot be pulled taut: the residual is negative over the whole bracket (the
+    active CE would keep shortening). Such a muscle is returned at the lower bracket end,
+    where its tendon is slack and its force is the tiny linear-spring value; ``slack`` tells
+    which muscles that was.
+    """
+
+    LCE_BRACKET = (0.05, 3.0)
+
+    def __init__(self, model: Model):
+        self.model = model
+        nq, nm = model.nq, model.n_muscles
+        lce = ca.SX.sym("lce", nm)
+        par = ca.SX.sym("p", nq + nm)  # q, a
+        x = ca.vertcat(par[:nq], ca.SX.zeros(nq), lce, par[nq:])
+        res = model.implicit(x, ca.SX.zeros(model.nx), ca.SX.zeros(nm))[model.slices()["lce"]]
+        self._residual = ca.Function("isometric_balance", [lce, par], [res])
+
+    def lce(self, q, a, iterations: int = 64) -> np.ndarray:
+        nm = self.model.n_muscles
+        par = np.concatenate([np.asarray(q, dtype=float), np.broadcast_to(a, (nm,))])
+        lo = np.full(nm, self.LCE_BRACKET[0])
+        hi = np.full(nm, self.LCE_BRACKET[1])
+        r_lo = self._eval(lo, par)
+        r_hi = self._eval(hi, par)
+        if np.any(r_hi > 0):
+            bad = [n for n, r in zip(self.model.muscle_names, r_hi) if r > 0]
+            raise RuntimeError(f"no isometric balance up to lce {self.LCE_BRACKET[1]} for {', '.join(bad)}")
+        self.slack = r_lo <= 0
+        hi = np.where(self.slack, lo, hi)
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            r_mid = self._eval(mid, par)
+            same = np.sign(r_mid) == np.sign(r_lo)
+            lo = np.where(same, mid, lo)
+            r_lo = np.where(same, r_mid, r_lo)
+            hi = np.where(same, hi, mid)
+        return 0.5 * (lo + hi)
+
+    def _eval(self, lce, par) -> np.ndarray:
+        return np.asarray(self._residual(lce, par)).ravel()
+
+    def state(self, q, a) -> np.ndarray:
+        """The full state: q, zero velocities, balanced lce, activation a."""
+        nq = self.model.nq
+        a = np.broadcast_to(np.asarray(a, dtype=float), (self.model.n_muscles,))
+        return np.concatenate([q, np.zeros(nq), self.lce(q, a), a])
