@@ -149,7 +149,8 @@ class Model:
         lcedot = xdot[sl["lce"]]
         r_mus = mus.contraction_residual(a, lce, lcedot, lmt, m)
         r_act = xdot[sl["a"]] - mus.activation_rate(u, a, m)
-        residual = ca.vertcat(r_kin, r_dyn, r_mus, r_act)
+        # common-subexpression elimination: the body-by-body Jacobians share most terms
+        residual = ca.cse(ca.vertcat(r_kin, r_dyn, r_mus, r_act))
 
         self.implicit = ca.Function(
             "implicit", [x, xdot, u], [residual], ["x", "xdot", "u"], ["residual"]
@@ -160,7 +161,7 @@ class Model:
         bias = ca.substitute(inertial, qdd, ca.SX.zeros(NQ)) - q_gen
         qdd_explicit = ca.solve(mass, -bias)
         lcedot_explicit = mus.contraction_velocity(a, lce, lmt, m)
-        xdot_explicit = ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m))
+        xdot_explicit = ca.cse(ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m)))
         self.explicit = ca.Function("explicit", [x, u], [xdot_explicit], ["x", "u"], ["xdot"])
         self.mass_matrix = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
 

@@ -56,7 +56,7 @@ def standing_posture(model: Model, height_guess: float = 0.93) -> Standing:
         "standing",
         "ipopt",
         {"x": z, "f": objective, "g": g},
-        {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "ipopt.constr_viol_tol": 1e-9},
+        {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.tol": 1e-10, "ipopt.constr_viol_tol": 1e-9},
     )
     sol = solver(x0=z0, lbx=lb, ubx=ub, lbg=0.0, ubg=0.0)
     stats = solver.stats()
