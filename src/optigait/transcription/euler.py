@@ -1,0 +1,16 @@
+"""Backward Euler: residual and cost at the end node of each interval (first order)."""
+
+import numpy as np
+
+from .base import Transcription
+
+
+class BackwardEuler(Transcription):
+    name = "euler"
+    order = 1
+
+    def evaluation_state(self, x_prev, x_next):
+        return x_next
+
+    def evaluation_times(self) -> np.ndarray:
+        return np.arange(1, self.n + 1) / self.n

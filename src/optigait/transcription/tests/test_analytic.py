@@ -1,0 +1,89 @@
+"""Transcriptions on a problem with a known optimum: minimum-effort double integrator.
+
+    min (1/T) int_0^T u^2 dt,  x'' = u,  x(0) = 0, v(0) = 0, x(T) = 1, v(T) = 0,  T = 1
+    optimum: u = 6 - 12 t, x = 3 t^2 - 2 t^3, cost = 12.
+"""
+
+import dataclasses
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from optigait.solve import solve
+from optigait.transcription import OCP, SCHEMES, Trajectory
+
+
+def _ocp(duration=1.0):
+    x = ca.SX.sym("x", 2)
+    xd = ca.SX.sym("xd", 2)
+    u = ca.SX.sym("u", 1)
+    p = ca.SX.sym("p", 0)
+    x0 = ca.SX.sym("x0", 2)
+    x1 = ca.SX.sym("x1", 2)
+    t = ca.SX.sym("T")
+    return OCP(
+        nx=2,
+        nu=1,
+        dynamics=ca.Function("f", [x, xd, u], [ca.vertcat(xd[0] - x[1], xd[1] - u)]),
+        stage_cost=ca.Function("L", [x, u, p], [u**2]),
+        cost_names=("effort",),
+        boundary=ca.Function("b", [x0, x1, t], [ca.vertcat(x0, x1 - ca.DM([1.0, 0.0]))]),
+        boundary_lb=np.zeros(4),
+        boundary_ub=np.zeros(4),
+        x_lb=-10 * np.ones(2),
+        x_ub=10 * np.ones(2),
+        u_lb=-100 * np.ones(1),
+        u_ub=100 * np.ones(1),
+        duration_lb=duration,
+        duration_ub=duration,
+        x_scale=np.ones(2),
+        residual_scale=np.ones(2),
+    )
+
+
+def _solve(scheme, n):
+    tr = SCHEMES[scheme](_ocp(), n)
+    guess = Trajectory(x=np.zeros((n + 1, 2)), u=np.zeros((n, 1)), duration=1.0)
+    res = solve(tr, guess, ipopt={"tol": 1e-12}, progress=None)
+    assert res.converged, res.status
+    t = np.linspace(0.0, 1.0, n + 1)
+    x_err = np.max(np.abs(res.trajectory.x[:, 0] - (3 * t**2 - 2 * t**3)))
+    return res, x_err
+
+
+@pytest.mark.parametrize("scheme", ["euler", "midpoint"])
+def test_converges_to_the_analytic_optimum(scheme):
+    res, x_err = _solve(scheme, 80)
+    assert res.objective == pytest.approx(12.0, rel=0.05)
+    assert x_err < 0.02
+    tau = SCHEMES[scheme](_ocp(), 80).evaluation_times()
+    np.testing.assert_allclose(res.trajectory.u[:, 0], 6 - 12 * tau, atol=0.3)
+
+
+@pytest.mark.parametrize("scheme, order", [("euler", 1), ("midpoint", 2)])
+def test_order_of_accuracy(scheme, order):
+    errors = [_solve(scheme, n)[1] for n in (10, 20, 40, 80)]
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(rates - order) < 0.25), rates
+    assert SCHEMES[scheme].order == order
+
+
+def test_free_duration_and_cost_split():
+    """With T free, the time-averaged effort 12/T^4 falls with T, so the optimum sits at the
+    upper duration bound; a constant second term checks the cost split by name."""
+    ocp = _ocp()
+    x = ca.SX.sym("x", 2)
+    u = ca.SX.sym("u", 1)
+    p = ca.SX.sym("p", 0)
+    # (1/T) int (u^2 + 1) dt with the cost split in two named terms; the second term is 1
+    stage = ca.Function("L", [x, u, p], [ca.vertcat(u**2, 1.0)])
+    ocp = dataclasses.replace(ocp, stage_cost=stage, cost_names=("effort", "one"), duration_lb=0.5, duration_ub=2.0)
+    tr = SCHEMES["midpoint"](ocp, 40)
+    guess = Trajectory(x=np.zeros((41, 2)), u=np.zeros((40, 1)), duration=1.0)
+    res = solve(tr, guess, ipopt={"tol": 1e-10}, progress=None)
+    assert res.converged
+    assert res.trajectory.duration == pytest.approx(2.0, rel=1e-6)
+    assert res.cost_terms["effort"] == pytest.approx(12.0 / 2.0**4, rel=0.01)
+    assert res.cost_terms["one"] == pytest.approx(1.0, rel=1e-12)
+    assert res.objective == pytest.approx(sum(res.cost_terms.values()), rel=1e-12)
