@@ -1,0 +1,1 @@
+"""Analyses of solutions: gait metrics, constraint checks, forward-simulation verification."""

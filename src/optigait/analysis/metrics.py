@@ -1,0 +1,87 @@
+"""Gait metrics of a solution, computed from the saved numbers alone."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..model import Model
+from ..results import Solution
+
+CONTACT_THRESHOLD_BW = 0.02  # a foot is in stance while its vertical GRF exceeds 2 % BW
+
+
+@dataclass(frozen=True)
+class GaitMetrics:
+    stance_fraction: float  # of the gait cycle, right foot
+    peak_vertical_grf_bw: float
+    impact_peak_grf_bw: float  # first peak of the stance vertical GRF
+    push_off_peak_grf_bw: float  # last peak
+    vertical_grf_peaks: int  # local maxima above 0.5 BW during stance
+    peak_stance_knee_flexion_deg: float  # max knee flexion while the foot is on the ground
+    peak_vasti_activation: float
+    half_cycle_duration_s: float
+    speed_m_s: float
+    stride_length_m: float
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _peaks(y: np.ndarray, threshold: float) -> list[int]:
+    """Indices of local maxima of a sampled curve above threshold (plateaus count once)."""
+    idx = []
+    for k in range(1, len(y) - 1):
+        if y[k] >= threshold and y[k] > y[k - 1] and y[k] >= y[k + 1]:
+            idx.append(k)
+    return idx
+
+
+def _stance_run(stance: np.ndarray) -> np.ndarray:
+    """Sample indices of the (first) stance phase in order, from initial contact on, for a
+    periodic contact sequence."""
+    n = stance.size
+    starts = [k for k in range(n) if stance[k] and not stance[k - 1]]
+    order = np.roll(np.arange(n), -(starts[0] if starts else 0))
+    length = n if stance.all() else int(np.argmin(stance[order]))
+    return order[:length]
+
+
+def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
+    full = sol.full_cycle(model)
+    bw = model.params.body_weight
+    fy = full.column("grf_y_r")[:-1] / bw  # one period, without the repeated end
+    stance = fy > CONTACT_THRESHOLD_BW
+    stance_fraction = float(np.mean(stance))
+    run = _stance_run(stance)
+    fy_run = fy[run]
+    peaks = _peaks(np.concatenate([[0.0], fy_run, [0.0]]), 0.5)
+    knee_stance = np.degrees(full.column("knee_r")[:-1])[run]
+    vasti = [n for n in full.state_names if n.startswith("a_vasti")]
+    a_vasti = max(float(np.max(full.column(n))) for n in vasti)
+    duration = sol.duration
+    advance = float(sol.states[-1, 0] - sol.states[0, 0])
+    return GaitMetrics(
+        stance_fraction=stance_fraction,
+        peak_vertical_grf_bw=float(np.max(fy)),
+        impact_peak_grf_bw=float(fy_run[peaks[0] - 1]) if peaks else float("nan"),
+        push_off_peak_grf_bw=float(fy_run[peaks[-1] - 1]) if peaks else float("nan"),
+        vertical_grf_peaks=len(peaks),
+        peak_stance_knee_flexion_deg=float(np.max(-knee_stance)) if knee_stance.size else float("nan"),
+        peak_vasti_activation=a_vasti,
+        half_cycle_duration_s=duration,
+        speed_m_s=advance / duration,
+        stride_length_m=2.0 * advance,
+    )
+
+
+def symmetry_violation(model: Model, sol: Solution) -> float:
+    """max |x(T) - mirror(x(0)) - [speed T, 0, ...]| recomputed from the saved states."""
+    adv = np.zeros(model.nx)
+    adv[0] = sol.meta["speed_m_s"] * sol.duration
+    return float(np.max(np.abs(sol.states[-1] - model.mirror_state(sol.states[0]) - adv)))
+
+
+def speed_violation(sol: Solution) -> float:
+    return abs((sol.states[-1, 0] - sol.states[0, 0]) / sol.duration - sol.meta["speed_m_s"])

@@ -1,0 +1,164 @@
+"""From a question to a saved answer: build the gait problem, transcribe it, solve it, and
+turn the numbers back into a self-describing Solution. Used by the CLI and the study."""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+import casadi
+import numpy as np
+import scipy
+
+from . import __version__
+from .model import Model
+from .problem.costs import CostTerm, tracking_cost
+from .problem.gait import GaitProblem
+from .problem.guess import resample, winter_guess
+from .problem.winter import winter_data
+from .results import Solution, SolutionError, load_solution
+from .solve import SolveResult, solve
+from .transcription import SCHEMES, Trajectory
+
+DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
+MIN_NODES = 5
+
+
+class SettingsError(ValueError):
+    """Invalid solve settings; the message names the option."""
+
+
+@dataclass(frozen=True)
+class Settings:
+    speed: float = 1.1
+    nodes: int = 50
+    scheme: str = "euler"
+    duration_bounds: tuple[float, float] = DEFAULT_DURATION_BOUNDS
+    tolerance: float = 1e-6
+    max_iterations: int = 3000
+
+    def __post_init__(self):
+        if self.scheme not in SCHEMES:
+            raise SettingsError(f"--scheme: unknown scheme {self.scheme!r} (allowed: {', '.join(SCHEMES)})")
+        if isinstance(self.nodes, bool) or not isinstance(self.nodes, int) or self.nodes < MIN_NODES:
+            raise SettingsError(f"--nodes: must be a whole number >= {MIN_NODES}, got {self.nodes!r}")
+        if not (isinstance(self.speed, (int, float)) and 0.0 < self.speed <= 5.0):
+            raise SettingsError(f"--speed: must be in (0, 5] m/s, got {self.speed!r}")
+        if not (0 < self.tolerance < 1):
+            raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
+
+    def ipopt(self) -> dict:
+        return {"tol": self.tolerance, "max_iter": self.max_iterations}
+
+
+def versions() -> dict[str, str]:
+    return {
+        "optigait": __version__,
+        "casadi": casadi.__version__,
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "python": platform.python_version(),
+    }
+
+
+def guess_from_solution(sol: Solution, settings: Settings) -> Trajectory:
+    """An earlier solution as an initial guess: resampled to the mesh, stretched to the speed."""
+    x = sol.states.copy()
+    old_speed = (x[-1, 0] - x[0, 0]) / sol.duration
+    if old_speed > 0:
+        x[:, 0] = x[0, 0] + (x[:, 0] - x[0, 0]) * settings.speed / old_speed
+        x[:, sol.state_names.index("trunk_x_dot")] *= settings.speed / old_speed
+    traj = Trajectory(x=x, u=sol.controls[1:], duration=sol.duration)
+    return resample(traj, settings.nodes)
+
+
+def solve_gait(
+    model: Model,
+    costs: list[CostTerm],
+    settings: Settings,
+    guess: Trajectory,
+    duration_bounds: tuple[float, float] | None = None,
+    progress: TextIO | None = sys.stderr,
+    label: str = "",
+    guess_description: str = "",
+    kind: str = "predict",
+) -> Solution:
+    problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
+    transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
+    result = solve(transcription, guess, ipopt=settings.ipopt(), progress=progress, label=label)
+    return to_solution(model, problem, settings, result, guess_description, kind)
+
+
+def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: SolveResult, guess_description: str, kind: str) -> Solution:
+    traj = result.trajectory
+    n = traj.x.shape[0] - 1
+    time = np.linspace(0.0, traj.duration, n + 1)
+    controls = np.vstack([model.mirror_control(traj.u[-1]), traj.u])
+    grf = np.array([np.asarray(model.ground_reaction(traj.x[k])[0]).ravel() for k in range(n + 1)])
+    meta = {
+        "kind": kind,
+        "status": result.status,
+        "converged": result.converged,
+        "objective": result.objective,
+        "cost_terms": result.cost_terms,
+        "iterations": result.iterations,
+        "solve_time_s": result.solve_time_s,
+        "build_time_s": result.build_time_s,
+        "max_dynamics_defect": result.max_defect,
+        "speed_m_s": settings.speed,
+        "half_cycle_duration_s": traj.duration,
+        "nodes": settings.nodes,
+        "scheme": settings.scheme,
+        "problem": problem.describe(),
+        "guess": guess_description,
+        "ipopt_options": result.ipopt_options,
+        "model": {"name": model.params.name, "digest": model.params.digest(), "parameters": model.params.to_dict()},
+        "versions": versions(),
+        "units": {"time": "s", "trunk_x": "m", "trunk_y": "m", "angles": "rad", "lce": "Lceopt", "a": "1", "u": "1", "grf": "N"},
+    }
+    return Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
+
+
+# ---------------------------------------------------------------------- tracking
+def tracking_settings(settings: Settings, speed: float | None) -> tuple[Settings, tuple[float, float]]:
+    """Tracking runs at Winter's speed and cycle time unless the user gives a speed, in
+    which case the duration is free."""
+    w = winter_data()
+    if speed is None or abs(speed - w.speed) < 1e-12:
+        half = w.cycle_duration / 2.0
+        return Settings(w.speed, settings.nodes, settings.scheme, (half, half), settings.tolerance, settings.max_iterations), (half, half)
+    s = Settings(speed, settings.nodes, settings.scheme, settings.duration_bounds, settings.tolerance, settings.max_iterations)
+    return s, settings.duration_bounds
+
+
+def track(model: Model, settings: Settings, speed: float | None = None, progress: TextIO | None = sys.stderr) -> Solution:
+    s, bounds = tracking_settings(settings, speed)
+    w = winter_data()
+    duration = min(max(w.cycle_duration / 2.0, bounds[0]), bounds[1])
+    guess = winter_guess(model, s.nodes, s.speed, duration)
+    return solve_gait(model, tracking_cost(), s, guess, bounds, progress, "track ", "Winter mean kinematics", kind="track")
+
+
+def cache_dir() -> Path:
+    root = os.environ.get("OPTIGAIT_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "optigait")
+    return Path(root)
+
+
+def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
+    """The tracking solution for this model, mesh and scheme, computed once and cached."""
+    folder = cache_dir() / f"tracking-{model.params.digest()}-{settings.scheme}-{settings.nodes}"
+    try:
+        sol = load_solution(folder, model)
+        if sol.converged:
+            return sol, folder
+    except SolutionError:
+        pass
+    if progress is not None:
+        progress.write(f"no cached tracking solution: solving the tracking problem first ({folder})\n")
+    sol = track(model, settings, progress=progress)
+    sol.save(folder)
+    return sol, folder

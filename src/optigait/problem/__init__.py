@@ -1,0 +1,1 @@
+"""The gait optimal control problem: costs, symmetry, speed, bounds, guesses, Winter data."""

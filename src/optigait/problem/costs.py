@@ -1,0 +1,144 @@
+"""Cost terms: objects with a name and a weight whose stage expressions are summed.
+
+Every term is a time average, (1/T) * integral L dt, so terms are comparable across
+durations and the paper's Eq. 9 is literally one term:
+
+    J = 1/sum(w) * 1/T * sum_i w_i * integral a_i^p dt.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..model import Model
+from .winter import ANGLE_SIGNALS, GRF_SIGNALS, winter_data
+
+WEIGHTINGS = ("unit", "volume")
+
+# Table 1 of the paper
+COST_FAMILY: dict[str, tuple[float, str]] = {
+    "J1": (1.0, "unit"),
+    "J2": (2.0, "unit"),
+    "J3": (3.0, "unit"),
+    "J4": (10.0, "unit"),
+    "J5": (1.0, "volume"),
+    "J6": (2.0, "volume"),
+    "J7": (3.0, "volume"),
+    "J8": (10.0, "volume"),
+}
+
+
+class CostError(ValueError):
+    """An invalid cost specification; the message names the field."""
+
+
+class CostTerm(ABC):
+    """One term of the objective. ``n_parameters`` rows of per-point numeric data (for
+    reference trajectories) are supplied by ``parameters``."""
+
+    name: str
+    weight: float
+    n_parameters: int = 0
+
+    @abstractmethod
+    def stage(self, model: Model, x, u, p):
+        """Unweighted stage expression L(x, u, p) (scalar)."""
+
+    def parameters(self, tau: np.ndarray) -> np.ndarray:
+        return np.zeros((0, len(tau)))
+
+    def describe(self) -> dict:
+        return {"name": self.name, "weight": self.weight}
+
+
+@dataclass
+class Effort(CostTerm):
+    """Eq. 9: weighted mean of activation^p. ``weighting`` 'unit' or 'volume' (Fmax*Lceopt)."""
+
+    exponent: float
+    weighting: str = "unit"
+    weight: float = 1.0
+    name: str = "effort"
+
+    def __post_init__(self):
+        if not (isinstance(self.exponent, (int, float)) and np.isfinite(self.exponent) and self.exponent > 0):
+            raise CostError(f"p: must be a number > 0, got {self.exponent!r}")
+        if self.weighting not in WEIGHTINGS:
+            raise CostError(f"weighting: must be one of {', '.join(WEIGHTINGS)}, got {self.weighting!r}")
+
+    def muscle_weights(self, model: Model) -> np.ndarray:
+        if self.weighting == "unit":
+            return np.ones(model.n_muscles)
+        return np.array([m.volume_weight for m in model.params.muscles])
+
+    def stage(self, model: Model, x, u, p):
+        a = x[model.slices()["a"]]
+        w = self.muscle_weights(model)
+        if float(self.exponent).is_integer():
+            powered = a ** int(self.exponent)
+        else:  # a may sit a hair below 0 inside IPOPT's bound relaxation
+            powered = ca.fmax(a, 0.0) ** self.exponent
+        return ca.dot(ca.DM(w), powered) / float(np.sum(w))
+
+    def describe(self) -> dict:
+        return {"name": self.name, "weight": self.weight, "type": "effort", "p": self.exponent, "weighting": self.weighting}
+
+
+def family_cost(name: str) -> Effort:
+    """J1..J8 of the paper."""
+    if name not in COST_FAMILY:
+        raise CostError(f"cost: unknown cost {name!r} (allowed: {', '.join(COST_FAMILY)})")
+    p, weighting = COST_FAMILY[name]
+    return Effort(exponent=p, weighting=weighting, name=name)
+
+
+@dataclass
+class WinterTracking(CostTerm):
+    """Mean squared SD-normalised deviation from Winter's mean of hip, knee, ankle angles and
+    both GRF components, both legs (10 signals). Normalised time tau of the half cycle maps
+    to 50*tau % of the gait cycle; the left leg is Winter's left columns at the same percent."""
+
+    weight: float = 1.0
+    name: str = "tracking"
+
+    SIGNALS = tuple(f"{s}_{side}" for side in ("r", "l") for s in ANGLE_SIGNALS + GRF_SIGNALS)
+
+    @property
+    def n_parameters(self) -> int:
+        return 2 * len(self.SIGNALS)
+
+    def parameters(self, tau: np.ndarray) -> np.ndarray:
+        w = winter_data()
+        pct = 50.0 * np.asarray(tau)
+        means = [w.at(s, pct) for s in self.SIGNALS]
+        sds = [w.at(s, pct, sd=True) for s in self.SIGNALS]
+        return np.vstack(means + sds)
+
+    def stage(self, model: Model, x, u, p):
+        sim = simulated_signals(model, x)
+        n = len(self.SIGNALS)
+        dev = (sim - p[:n]) / p[n:]
+        return ca.sumsqr(dev) / n
+
+    def describe(self) -> dict:
+        return {"name": self.name, "weight": self.weight, "type": "winter_tracking", "signals": list(self.SIGNALS)}
+
+
+def simulated_signals(model: Model, x):
+    """The tracked signals of the model in WinterTracking.SIGNALS order (rad, body weights)."""
+    grf = model.ground_reaction(x)[0] / model.params.body_weight
+    names = model.coordinate_names
+    out = []
+    for i, side in enumerate(("r", "l")):
+        out += [x[names.index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
+        out += [grf[2 * i], grf[2 * i + 1]]
+    return ca.vertcat(*out)
+
+
+def tracking_cost(effort_weight: float = 0.1) -> list[CostTerm]:
+    """The tracking problem's objective: Winter tracking plus a small p = 2 effort term."""
+    return [WinterTracking(), Effort(exponent=2.0, weighting="unit", weight=effort_weight, name="effort")]

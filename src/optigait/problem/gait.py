@@ -1,0 +1,107 @@
+"""The periodic, bilaterally symmetric gait problem of Ackermann & van den Bogert (2010).
+
+Over half a gait cycle of free duration T:
+
+    minimise   sum_terms  weight * (1/T) * integral L_term(x, u) dt
+    subject to implicit model dynamics f(x, xdot, u) = 0,
+               x(T) = mirror(x(0)) + [speed*T, 0, ..., 0]   (symmetry, periodicity, speed)
+               trunk_x(0) = 0                               (the ground has no origin)
+               0 <= u <= 1, 0 <= a <= 1, joint angles in the model's range, ...
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from ..model import Model
+from ..transcription import OCP
+from . import bounds
+from .costs import CostError, CostTerm
+
+MAX_SPEED = 5.0  # m/s: faster is not walking, and not a model regime we check
+
+
+@dataclass
+class GaitProblem:
+    model: Model
+    costs: list[CostTerm]
+    speed: float = 1.1  # m/s, average forward speed
+    duration: tuple[float, float] = (0.3, 0.9)  # s, bounds of the half-cycle duration
+    extra: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not (0.0 < self.speed <= MAX_SPEED):
+            raise CostError(f"speed: must be in (0, {MAX_SPEED}] m/s, got {self.speed!r}")
+        if not self.costs:
+            raise CostError("cost: at least one cost term is needed")
+        lo, hi = self.duration
+        if not (0.0 < lo <= hi):
+            raise CostError(f"duration: need 0 < lower <= upper, got {self.duration!r}")
+
+    # ------------------------------------------------------------------ the maths
+    def mirror(self, x):
+        return ca.mtimes(ca.DM(self.model.state_mirror), x)
+
+    def advance(self, duration):
+        """The state change over a half cycle beyond mirroring: forward by speed * T."""
+        e = np.zeros(self.model.nx)
+        e[0] = 1.0
+        return ca.DM(e) * self.speed * duration
+
+    def ocp(self) -> OCP:
+        m = self.model
+        x = ca.SX.sym("x", m.nx)
+        xd = ca.SX.sym("xdot", m.nx)
+        u = ca.SX.sym("u", m.nu)
+        n_par = [t.n_parameters for t in self.costs]
+        p = ca.SX.sym("p", sum(n_par))
+        offsets = np.concatenate([[0], np.cumsum(n_par)]).astype(int)
+        terms = [t.weight * t.stage(m, x, u, p[offsets[i] : offsets[i + 1]]) for i, t in enumerate(self.costs)]
+        stage = ca.Function("stage_cost", [x, u, p], [ca.vertcat(*terms)])
+        dynamics = ca.Function("dynamics", [x, xd, u], [m.implicit(x, xd, u)])
+
+        x0 = ca.SX.sym("x0", m.nx)
+        x1 = ca.SX.sym("x1", m.nx)
+        t = ca.SX.sym("T")
+        boundary = ca.Function("symmetry", [x0, x1, t], [x1 - self.mirror(x0) - self.advance(t)])
+
+        xl, xu = bounds.state_bounds(m, self.speed, self.duration[1])
+        ul, uu = bounds.control_bounds(m)
+        first_lb, first_ub = xl.copy(), xu.copy()
+        first_lb[0] = first_ub[0] = 0.0
+
+        def stage_parameters(tau):
+            blocks = [np.asarray(c.parameters(tau), dtype=float).reshape(c.n_parameters, len(tau)) for c in self.costs]
+            return np.vstack(blocks) if blocks else np.zeros((0, len(tau)))
+
+        return OCP(
+            nx=m.nx,
+            nu=m.nu,
+            dynamics=dynamics,
+            stage_cost=stage,
+            cost_names=tuple(c.name for c in self.costs),
+            boundary=boundary,
+            boundary_lb=np.zeros(m.nx),
+            boundary_ub=np.zeros(m.nx),
+            x_lb=xl,
+            x_ub=xu,
+            u_lb=ul,
+            u_ub=uu,
+            duration_lb=self.duration[0],
+            duration_ub=self.duration[1],
+            x_scale=bounds.state_scale(m),
+            residual_scale=bounds.residual_scale(m),
+            stage_parameters=stage_parameters,
+            x_first_lb=first_lb,
+            x_first_ub=first_ub,
+        )
+
+    def describe(self) -> dict:
+        return {
+            "speed_m_s": self.speed,
+            "half_cycle_duration_bounds_s": list(self.duration),
+            "costs": [c.describe() for c in self.costs],
+        }

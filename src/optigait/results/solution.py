@@ -1,0 +1,184 @@
+"""A solved gait: the half cycle on N + 1 nodes with both ends, plus metadata.
+
+Files (a result folder):
+  trajectory.csv  one row per node: time, states, controls, ground reaction forces
+  solution.json   status, converged, objective, cost_terms, iterations, timings, speed,
+                  half_cycle_duration_s, nodes, scheme, model parameters and their digest,
+                  package versions, and the problem description
+Both are plain text and readable by pandas (``pd.read_csv``, ``json.load``); nothing is
+pickled. A folder is written to a temporary sibling and renamed into place, so an interrupted
+write never leaves a half-written result.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..model import Model
+
+TRAJECTORY_FILE = "trajectory.csv"
+META_FILE = "solution.json"
+GRF_COLUMNS = ("grf_x_r", "grf_y_r", "grf_x_l", "grf_y_l")
+FORMAT_VERSION = 1
+
+
+class SolutionError(ValueError):
+    """A result folder is missing, corrupt, or belongs to another model."""
+
+
+@dataclass
+class Solution:
+    time: np.ndarray  # (N + 1,) s
+    states: np.ndarray  # (N + 1, nx)
+    controls: np.ndarray  # (N + 1, nu); row 0 is the mirror of row N (symmetry)
+    grf: np.ndarray  # (N + 1, 4) N
+    state_names: list[str]
+    control_names: list[str]
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def converged(self) -> bool:
+        return bool(self.meta.get("converged", False))
+
+    @property
+    def nodes(self) -> int:
+        return self.states.shape[0] - 1
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0])
+
+    def column(self, name: str) -> np.ndarray:
+        if name in self.state_names:
+            return self.states[:, self.state_names.index(name)]
+        if name in self.control_names:
+            return self.controls[:, self.control_names.index(name)]
+        if name in GRF_COLUMNS:
+            return self.grf[:, GRF_COLUMNS.index(name)]
+        raise KeyError(name)
+
+    # ------------------------------------------------------------------ full cycle
+    def full_cycle(self, model: Model) -> "Solution":
+        """The whole gait cycle (2N + 1 nodes) from the half cycle by bilateral symmetry:
+        the second half is the mirror image of the first, advanced by speed * T."""
+        n = self.nodes
+        adv = np.zeros(len(self.state_names))
+        adv[0] = self.states[-1, 0] - self.states[0, 0]
+        x2 = self.states[1:] @ model.state_mirror.T + adv
+        u2 = self.controls[1:] @ model.control_mirror.T
+        g2 = self.grf[1:][:, [2, 3, 0, 1]]
+        t2 = self.time[1:] + self.duration
+        meta = dict(self.meta, full_cycle=True)
+        return Solution(
+            np.concatenate([self.time, t2]),
+            np.vstack([self.states, x2]),
+            np.vstack([self.controls, u2]),
+            np.vstack([self.grf, g2]),
+            self.state_names,
+            self.control_names,
+            meta,
+        ) if n > 0 else self
+
+    # ------------------------------------------------------------------ files
+    def columns(self) -> list[str]:
+        return ["time"] + list(self.state_names) + list(self.control_names) + list(GRF_COLUMNS)
+
+    def table(self) -> np.ndarray:
+        return np.column_stack([self.time, self.states, self.controls, self.grf])
+
+    def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None) -> Path:
+        """Write atomically: build in a temporary sibling folder, then rename over ``folder``.
+        ``extra_files`` maps a file name to a function writing it given its path."""
+        folder = Path(folder)
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+        try:
+            with open(tmp / TRAJECTORY_FILE, "w", newline="") as fh:
+                w = csv.writer(fh)
+                w.writerow(self.columns())
+                for row in self.table():
+                    w.writerow([repr(float(v)) for v in row])
+            meta = dict(self.meta, format_version=FORMAT_VERSION, columns=self.columns())
+            (tmp / META_FILE).write_text(json.dumps(_jsonable(meta), indent=2, sort_keys=True) + "\n")
+            for name, writer in (extra_files or {}).items():
+                writer(tmp / name)
+            if folder.exists():
+                old = folder.with_name(f".{folder.name}.old-{os.getpid()}")
+                os.replace(folder, old)
+                os.replace(tmp, folder)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(tmp, folder)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        return folder
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
+    """Read a result folder; with ``model``, check that it was made with the same model."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise SolutionError(f"result folder '{folder}': not found")
+    meta_path, traj_path = folder / META_FILE, folder / TRAJECTORY_FILE
+    for p in (meta_path, traj_path):
+        if not p.is_file():
+            raise SolutionError(f"result folder '{folder}': {p.name} missing")
+    try:
+        meta = json.loads(meta_path.read_text())
+    except json.JSONDecodeError as exc:
+        raise SolutionError(f"result folder '{folder}': {META_FILE} is not valid JSON ({exc.msg})") from None
+    try:
+        with open(traj_path, newline="") as fh:
+            rows = list(csv.reader(fh))
+        header, body = rows[0], np.array(rows[1:], dtype=float)
+    except (IndexError, ValueError) as exc:
+        raise SolutionError(f"result folder '{folder}': {TRAJECTORY_FILE} is corrupt ({exc})") from None
+    if body.ndim != 2 or body.shape[0] < 2 or body.shape[1] != len(header) or not np.all(np.isfinite(body)):
+        raise SolutionError(f"result folder '{folder}': {TRAJECTORY_FILE} is corrupt (ragged, empty or non-finite)")
+    if meta.get("columns") != header:
+        raise SolutionError(f"result folder '{folder}': {TRAJECTORY_FILE} columns do not match {META_FILE}")
+    n_grf = len(GRF_COLUMNS)
+    names = header[1:-n_grf]
+    state_names = [n for n in names if not n.startswith("u_")]
+    control_names = [n for n in names if n.startswith("u_")]
+    if model is not None:
+        if state_names != model.state_names or control_names != model.control_names:
+            raise SolutionError(f"result folder '{folder}': made with another model (different states or muscles)")
+        digest = meta.get("model", {}).get("digest")
+        if digest != model.params.digest():
+            raise SolutionError(
+                f"result folder '{folder}': made with other model parameters (digest {digest}, this model {model.params.digest()})"
+            )
+    ns, nc = len(state_names), len(control_names)
+    return Solution(
+        time=body[:, 0],
+        states=body[:, 1 : 1 + ns],
+        controls=body[:, 1 + ns : 1 + ns + nc],
+        grf=body[:, 1 + ns + nc :],
+        state_names=state_names,
+        control_names=control_names,
+        meta=meta,
+    )
