@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/optigait model --out out/model
+	$(VENV)/bin/optigait predict --cost J4 --speed 1.1 --out out/J4
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -65,6 +65,188 @@ def cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def _settings(args: argparse.Namespace):
+    from .pipeline import Settings, SettingsError
+
+    try:
+        return Settings(speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol)
+    except SettingsError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _costs(args: argparse.Namespace):
+    from .problem.costs import COST_FAMILY, CostError, Effort, family_cost
+
+    try:
+        if args.p is not None or args.weighting is not None:
+            base_p, base_w = COST_FAMILY.get(args.cost, (None, "unit")) if args.cost else (None, "unit")
+            p = args.p if args.p is not None else base_p
+            if p is None:
+                raise CostError("--p: give an exponent with --weighting, or a --cost of J1..J8")
+            weighting = args.weighting or base_w
+            return [Effort(exponent=p, weighting=weighting, name=f"p{p:g}_{weighting}")]
+        return [family_cost(args.cost)]
+    except CostError as exc:
+        msg = str(exc)
+        raise UsageError(msg if msg.startswith("--") else f"--{msg}") from None
+
+
+def _load_result(folder: str, model):
+    from .results import SolutionError, load_solution
+
+    try:
+        return load_solution(folder, model)
+    except SolutionError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _out_folder(path: str) -> Path:
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out: '{out}' exists and is not a folder")
+    return out
+
+
+def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
+    import json
+
+    from .analysis.metrics import gait_metrics
+    from .plots.gait import save_solution_figures
+    from .results.solution import META_FILE
+
+    try:
+        sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
+    except (ValueError, IndexError) as exc:  # a failed solve may have no stance phase
+        sol.meta["metrics"] = {"error": str(exc)}
+    figures = {}
+    if not args.no_figures:
+        figures = {"figures": lambda p: (p.mkdir(), save_solution_figures(model, sol, p))}
+    sol.save(out, extra_files=figures)
+    m = sol.meta
+    state = "converged" if m["converged"] else "NOT CONVERGED"
+    summary = (
+        f"{m['kind']} {state}: {m['status']}; objective {m['objective']:.6g}; {m['iterations']} iterations; "
+        f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s); half cycle {m['half_cycle_duration_s']:.3f} s "
+        f"at {m['speed_m_s']} m/s"
+    )
+    print(summary, file=sys.stderr if args.json else sys.stdout)
+    where = f"results in {out}/ (trajectory.csv, solution.json" + (", figures/)" if figures else ")")
+    print(where, file=sys.stderr if args.json else sys.stdout)
+    if args.json:
+        sys.stdout.write((out / META_FILE).read_text())
+    return 0 if m["converged"] else 1
+
+
+def cmd_track(args: argparse.Namespace) -> int:
+    """Track Winter's normative data; the result is the default guess for predictions."""
+    from .pipeline import track
+
+    model = _load_model(args.params)
+    settings = _settings(args)
+    out = _out_folder(args.out)
+    speed = args.speed if args.speed_given else None
+    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr)
+    return _finish(model, sol, out, args)
+
+
+def cmd_predict(args: argparse.Namespace) -> int:
+    """Predict gait from an optimality principle alone."""
+    from .pipeline import cached_tracking, guess_from_solution, solve_gait
+
+    model = _load_model(args.params)
+    settings = _settings(args)
+    costs = _costs(args)
+    out = _out_folder(args.out)
+    progress = None if args.quiet else sys.stderr
+    if args.guess:
+        guess_sol = _load_result(args.guess, model)
+        description = f"result folder {args.guess}"
+    else:
+        guess_sol, folder = cached_tracking(model, settings, progress=progress)
+        description = f"tracking solution (cache {folder})"
+    guess = guess_from_solution(guess_sol, settings)
+    sol = solve_gait(model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description)
+    return _finish(model, sol, out, args)
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from .plots.gait import save_solution_figures
+
+    model = _load_model(args.params)
+    sol = _load_result(args.dir, model)
+    folder = Path(args.dir) / "figures"
+    folder.mkdir(exist_ok=True)
+    for f in save_solution_figures(model, sol, folder):
+        print(f"wrote {f}")
+    return 0
+
+
+def cmd_animate(args: argparse.Namespace) -> int:
+    from .plots.animate import animate
+
+    model = _load_model(args.params)
+    sol = _load_result(args.dir, model)
+    path = Path(args.output) if args.output else Path(args.dir) / "stick_figure.gif"
+    print(f"wrote {animate(model, sol, path)}")
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from .results.mot import write_grf_mot, write_kinematics_mot
+
+    if not args.mot:
+        raise UsageError("--mot: choose an export format (allowed: --mot)")
+    model = _load_model(args.params)
+    sol = _load_result(args.dir, model)
+    folder = Path(args.dir)
+    for f in (write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")):
+        print(f"wrote {f}")
+    return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    """Forward simulation driven by the optimal excitations against the collocation solution."""
+    import json
+
+    from .analysis.verify import verify
+
+    model = _load_model(args.params)
+    sol = _load_result(args.dir, model)
+    v = verify(model, sol)
+    summary = v.summary()
+    tmp = Path(args.dir) / ".verification.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2) + "\n")
+    tmp.replace(Path(args.dir) / "verification.json")
+    print(
+        f"forward simulation ({v.integrator}, {v.steps} steps): open-loop RMS joint-angle difference "
+        f"{v.rms_joint_angle_deg:.2f} deg (max {v.max_joint_angle_deg:.2f} deg); one-step error max "
+        f"{v.one_step_max_deg:.3f} deg, RMS {v.one_step_rms_deg:.3f} deg -> "
+        f"{'consistent' if v.consistent else 'NOT CONSISTENT'} with the model"
+    )
+    if not sol.converged:
+        print("note: this solution did not converge", file=sys.stderr)
+    return 0 if v.consistent else 1
+
+
+class _SpeedAction(argparse.Action):
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace.speed_given = True
+
+
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None) -> None:
+    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help="average walking speed [m/s] (default 1.1)")
+    p.add_argument("--nodes", type=int, default=50, help="collocation nodes over the half cycle (default 50, at least 5)")
+    p.add_argument("--scheme", default="euler", help="transcription: euler (default) or midpoint")
+    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance (default 1e-6)")
+    p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
+    p.add_argument("--out", required=out_default is None, default=out_default, help="result folder")
+    p.add_argument("--quiet", action="store_true", help="no live progress line")
+    p.add_argument("--json", action="store_true", help="print solution.json to standard output")
+    p.add_argument("--no-figures", action="store_true", help="do not draw figures")
+    p.set_defaults(speed_given=False)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="optigait", description="Predict human gait from an optimality principle.")
     parser.add_argument("--version", action="version", version=f"optigait {__version__}")
@@ -78,6 +260,33 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("params", help="print the packaged parameter file")
     p.set_defaults(func=cmd_params)
+
+    p = sub.add_parser("track", help="track Winter's normative walking data")
+    _add_solve_options(p, out_default=None)
+    p.set_defaults(func=cmd_track)
+
+    p = sub.add_parser("predict", help="predict gait from an optimality principle")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family J1..J8 (default J4)")
+    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 (> 0)")
+    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume")
+    p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
+    _add_solve_options(p, out_default=None)
+    p.set_defaults(func=cmd_predict)
+
+    for name, func, text in (
+        ("plot", cmd_plot, "draw the figures of a result folder"),
+        ("animate", cmd_animate, "GIF of the stick figure"),
+        ("export", cmd_export, "export a result folder (OpenSim .mot)"),
+        ("verify", cmd_verify, "check a result by forward simulation"),
+    ):
+        p = sub.add_parser(name, help=text)
+        p.add_argument("dir", help="result folder")
+        p.add_argument("--params", help="model parameter file the result was made with")
+        if name == "animate":
+            p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
+        if name == "export":
+            p.add_argument("--mot", action="store_true", help="OpenSim .mot files of kinematics and GRF")
+        p.set_defaults(func=func)
     return parser
 
 

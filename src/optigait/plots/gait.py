@@ -1,0 +1,122 @@
+"""Gait figures: joint angles and GRF against Winter's mean +- SD, activations, stick figures.
+Each function takes several labelled solutions so the study can overlay costs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..model import Model
+from ..problem.winter import winter_data
+from ..results import Solution
+from .stick import draw_pose
+
+ANGLES = (("hip_r", "hip", "hip flexion (deg)", 1.0), ("knee_r", "knee", "knee flexion (deg)", -1.0), ("ankle_r", "ankle", "ankle dorsiflexion (deg)", 1.0))
+GRFS = (("grf_y_r", "grf_y", "vertical GRF (BW)"), ("grf_x_r", "grf_x", "horizontal GRF (BW)"))
+
+
+def _percent(full: Solution) -> np.ndarray:
+    return 100.0 * (full.time - full.time[0]) / (full.time[-1] - full.time[0])
+
+
+def _winter_band(ax, name: str, scale: float) -> None:
+    w = winter_data()
+    pct = np.linspace(0, 100, 101)
+    mean = scale * w.at(name, pct)
+    sd = abs(scale) * w.at(name, pct, sd=True)
+    ax.fill_between(pct, mean - sd, mean + sd, color="0.85", label="Winter mean ± SD")
+    ax.plot(pct, mean, color="0.5", lw=1)
+
+
+def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str = "") -> Figure:
+    fig = Figure(figsize=(11, 8), layout="constrained")
+    axes = fig.subplots(3, 2)
+    bw = model.params.body_weight
+    for row, (col, wname, label, sign) in enumerate(ANGLES):
+        ax = axes[row, 0]
+        _winter_band(ax, f"{wname}_r", sign * 180.0 / np.pi)
+        for name, sol in solutions.items():
+            full = sol.full_cycle(model)
+            ax.plot(_percent(full), sign * np.degrees(full.column(col)), label=name)
+        ax.set_ylabel(label)
+    for row, (col, wname, label) in enumerate(GRFS):
+        ax = axes[row, 1]
+        _winter_band(ax, f"{wname}_r", 1.0)
+        for name, sol in solutions.items():
+            full = sol.full_cycle(model)
+            ax.plot(_percent(full), full.column(col) / bw, label=name)
+        ax.set_ylabel(label)
+    _status_panel(axes[2, 1], solutions)
+    for ax in axes.ravel()[:-1]:
+        ax.set_xlim(0, 100)
+        ax.set_xlabel("gait cycle (%)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(title or "joint angles and ground reaction forces, right leg")
+    return fig
+
+
+def _status_panel(ax, solutions: dict[str, Solution]) -> None:
+    ax.axis("off")
+    lines = []
+    for name, sol in solutions.items():
+        m = sol.meta
+        state = "converged" if m.get("converged") else "NOT CONVERGED"
+        lines.append(
+            f"{name}: {state} ({m.get('status')}), objective {m.get('objective', float('nan')):.4g}, "
+            f"{m.get('iterations')} it, T/2 = {sol.duration:.3f} s, {m.get('speed_m_s')} m/s"
+        )
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=8, family="monospace", wrap=True)
+
+
+def activation_figure(model: Model, solutions: dict[str, Solution], title: str = "") -> Figure:
+    groups = [n[:-2] for n in model.muscle_names if n.endswith("_r")]
+    fig = Figure(figsize=(11, 9), layout="constrained")
+    axes = fig.subplots(4, 2, sharex=True)
+    for i, g in enumerate(groups):
+        ax = axes.ravel()[i]
+        for name, sol in solutions.items():
+            full = sol.full_cycle(model)
+            ax.plot(_percent(full), full.column(f"a_{g}_r"), label=name)
+        ax.set_title(g, fontsize=10)
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("gait cycle (%)")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(title or "muscle activations, right leg")
+    return fig
+
+
+def stick_figure(model: Model, solution: Solution, frames: int = 12, title: str = "", ax=None) -> Figure:
+    fig = None
+    if ax is None:
+        fig = Figure(figsize=(12, 3.5), layout="constrained")
+        ax = fig.subplots()
+    full = solution.full_cycle(model)
+    idx = np.linspace(0, full.nodes, frames + 1).round().astype(int)
+    for k in idx:
+        draw_pose(ax, model, full.states[k, : model.nq], alpha=0.8)
+    ax.axhline(0.0, color="0.4", lw=1)
+    ax.set_aspect("equal")
+    ax.set_ylim(-0.05, 1.55)
+    ax.set_xlabel("x (m)")
+    ax.set_title(title or "stick figure over one gait cycle (right leg red)")
+    return fig if fig is not None else ax.figure
+
+
+def save_solution_figures(model: Model, sol: Solution, folder: str | Path, label: str = "") -> list[Path]:
+    folder = Path(folder)
+    label = label or sol.meta.get("problem", {}).get("costs", [{}])[0].get("name", "solution")
+    out = []
+    for name, fig in (
+        ("angles_grf.png", angles_grf_figure(model, {label: sol})),
+        ("activations.png", activation_figure(model, {label: sol})),
+        ("stick_figure.png", stick_figure(model, sol)),
+    ):
+        path = folder / name
+        fig.savefig(path, dpi=90)
+        out.append(path)
+    return out
