@@ -69,7 +69,7 @@ def _settings(args: argparse.Namespace):
     from .pipeline import Settings, SettingsError
 
     try:
-        return Settings(speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol)
+        return Settings(speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol, max_iterations=args.max_iter)
     except SettingsError as exc:
         raise UsageError(str(exc)) from None
 
@@ -239,6 +239,7 @@ def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None) -> N
     p.add_argument("--nodes", type=int, default=50, help="collocation nodes over the half cycle (default 50, at least 5)")
     p.add_argument("--scheme", default="euler", help="transcription: euler (default) or midpoint")
     p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance (default 1e-6)")
+    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit (default 3000)")
     p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
     p.add_argument("--out", required=out_default is None, default=out_default, help="result folder")
     p.add_argument("--quiet", action="store_true", help="no live progress line")

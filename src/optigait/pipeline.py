@@ -50,6 +50,8 @@ class Settings:
             raise SettingsError(f"--speed: must be in (0, 5] m/s, got {self.speed!r}")
         if not (0 < self.tolerance < 1):
             raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
+        if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) or self.max_iterations < 1:
+            raise SettingsError(f"--max-iter: must be a whole number >= 1, got {self.max_iterations!r}")
 
     def ipopt(self) -> dict:
         return {"tol": self.tolerance, "max_iter": self.max_iterations}

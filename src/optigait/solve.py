@@ -6,7 +6,9 @@ using the trajectory as an answer (``SolveResult.require_converged`` raises othe
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import TextIO
@@ -54,15 +56,17 @@ class SolveResult:
 
 
 class _Progress(ca.Callback):
-    """IPOPT iteration callback printing one live line: iteration, objective, infeasibility."""
+    """IPOPT iteration callback: prints one live line (iteration, objective, infeasibility)
+    when given a stream, and asks IPOPT to stop once ``interrupted`` is set (by Ctrl-C)."""
 
-    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO, label: str):
+    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO | None, label: str):
         ca.Callback.__init__(self)
         self.n_x, self.n_g = n_x, n_g
         self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
         self.stream, self.label = stream, label
         self.iteration = 0
-        self.t0 = time.perf_counter()
+        self.interrupted = False
+        self.t0 = None
         self.construct("progress", {"enable_fd": False})
 
     def get_n_in(self):
@@ -88,6 +92,12 @@ class _Progress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, args):
+        if self.interrupted:
+            return [1]  # non-zero: IPOPT stops with User_Requested_Stop
+        if self.stream is None:
+            return [0]
+        if self.t0 is None:
+            self.t0 = time.perf_counter()
         g = np.asarray(args[ca.nlpsol_out().index("g")]).ravel()
         f = float(args[ca.nlpsol_out().index("f")])
         viol = float(np.max(np.concatenate([[0.0], self.lbg - g, g - self.ubg]))) if g.size else 0.0
@@ -98,6 +108,29 @@ class _Progress(ca.Callback):
         self.stream.flush()
         self.iteration += 1
         return [0]
+
+
+class _stop_on_interrupt:
+    """While IPOPT runs, Ctrl-C sets a flag that the iteration callback turns into a clean
+    stop (a KeyboardInterrupt raised inside IPOPT's callback would be swallowed by IPOPT).
+    Only the main thread can own signal handlers; elsewhere this does nothing."""
+
+    def __init__(self, callback: _Progress):
+        self.callback = callback
+        self.previous = None
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        self.callback.interrupted = True
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
 
 
 def solve(
@@ -111,24 +144,22 @@ def solve(
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     t0 = time.perf_counter()
-    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False}
-    callback = None
-    if progress is not None:
-        callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
-        solver_opts["iteration_callback"] = callback
+    callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
+    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
     solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
     build = time.perf_counter() - t0
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
     t1 = time.perf_counter()
-    sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
+    with _stop_on_interrupt(callback):
+        sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
     solve_time = time.perf_counter() - t1
     if progress is not None:
         progress.write("\n")
         progress.flush()
+    if callback.interrupted:  # Ctrl-C: the caller must not write a result
+        raise KeyboardInterrupt
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
-    if status == "User_Requested_Stop":  # Ctrl-C inside IPOPT: nothing is to be written
-        raise KeyboardInterrupt
     w = np.asarray(sol["x"]).ravel()
     return SolveResult(
         trajectory=transcription.unpack(w),

@@ -1,0 +1,28 @@
+"""Full-size solves shared by the tests of this folder: the tracking problem and one
+prediction (J4, 1.1 m/s) at the paper's 50 nodes. The GRF-shape and tracking checks need the
+real mesh; everything else reuses these two folders."""
+
+import os
+
+import pytest
+
+from optigait.model import Model
+from optigait.pipeline import Settings, guess_from_solution, solve_gait, track
+from optigait.problem.costs import family_cost
+
+
+@pytest.fixture(scope="session")
+def model():
+    return Model()
+
+
+@pytest.fixture(scope="session")
+def solved(tmp_path_factory, model):
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    root = tmp_path_factory.mktemp("solves")
+    settings = Settings(nodes=50)
+    tracking = track(model, settings, progress=None)
+    tracking.save(root / "track")
+    pred = solve_gait(model, [family_cost("J4")], settings, guess_from_solution(tracking, settings), progress=None)
+    pred.save(root / "J4")
+    return {"root": root, "track": root / "track", "J4": root / "J4"}

@@ -1,0 +1,88 @@
+"""Tracking and prediction at the paper's mesh, checked from the saved result files."""
+
+import json
+
+import numpy as np
+import pytest
+
+from optigait.analysis.metrics import gait_metrics, speed_violation, symmetry_violation
+from optigait.analysis.verify import verify
+from optigait.problem.costs import WinterTracking, simulated_signals
+from optigait.results import load_solution
+
+
+def test_tracking_converges_within_one_sd_of_winter(model, solved):
+    sol = load_solution(solved["track"], model)
+    assert sol.converged and sol.meta["status"] == "Solve_Succeeded"
+    term = WinterTracking()
+    tau = sol.time / sol.duration
+    ref = term.parameters(tau)
+    n = len(term.SIGNALS)
+    z = []
+    for k in range(sol.nodes + 1):
+        sim = np.asarray(simulated_signals(model, sol.states[k])).ravel()
+        z.append((sim - ref[:n, k]) / ref[n:, k])
+    z = np.array(z)
+    assert np.sqrt(np.mean(z**2)) < 1.0  # "well within one standard deviation" on average
+    assert np.mean(np.abs(z) < 1.0) > 0.8  # and most samples inside the band
+
+
+def test_prediction_converges_and_satisfies_its_constraints(model, solved):
+    sol = load_solution(solved["J4"], model)
+    assert sol.converged, sol.meta["status"]
+    assert sol.meta["speed_m_s"] == 1.1
+    assert symmetry_violation(model, sol) < 1e-6
+    assert speed_violation(sol) < 1e-6
+    lo, hi = sol.meta["problem"]["half_cycle_duration_bounds_s"]
+    assert lo < sol.duration < hi  # free duration, not stuck at a bound
+    assert np.all(sol.controls >= -1e-8) and np.all(sol.controls <= 1 + 1e-8)
+
+
+def test_prediction_walks_like_a_human(model, solved):
+    sol = load_solution(solved["J4"], model)
+    g = gait_metrics(model, sol)
+    assert 0.55 <= g.stance_fraction <= 0.65  # about 60 % stance
+    assert g.vertical_grf_peaks >= 2  # double hump
+    assert 1.0 <= g.impact_peak_grf_bw <= 1.4 and 1.0 <= g.push_off_peak_grf_bw <= 1.4
+    bw = model.params.body_weight
+    full = sol.full_cycle(model)
+    fy = full.column("grf_y_r") / bw
+    assert fy[: int(0.7 * fy.size)].min() < 0.05 or fy[int(0.6 * fy.size) :].max() < 0.05  # a real swing phase
+
+
+def test_result_files_round_trip(model, solved, tmp_path):
+    sol = load_solution(solved["J4"], model)
+    sol.save(tmp_path / "copy")
+    again = load_solution(tmp_path / "copy", model)
+    for attr in ("time", "states", "controls", "grf"):
+        assert np.array_equal(getattr(sol, attr), getattr(again, attr))
+    assert again.state_names == sol.state_names and again.control_names == sol.control_names
+    meta = json.loads((solved["J4"] / "solution.json").read_text())
+    for key in ("status", "converged", "objective", "cost_terms", "iterations", "solve_time_s", "build_time_s",
+                "speed_m_s", "half_cycle_duration_s", "nodes", "scheme", "model", "versions"):
+        assert key in meta
+    assert meta["model"]["digest"] == model.params.digest()
+    assert sol.states.shape == (51, 50)
+
+
+def test_forward_simulation_reproduces_the_solution(model, solved):
+    sol = load_solution(solved["J4"], model)
+    v = verify(model, sol)
+    assert v.success and v.consistent
+    assert v.one_step_max_deg < 1.0
+    assert v.rms_joint_angle_deg < 15.0  # open loop over a half cycle: walking is unstable
+
+
+def test_verification_catches_a_corrupted_solution(model, solved):
+    sol = load_solution(solved["J4"], model)
+    v_good = verify(model, sol)
+    # a state trajectory that the controls cannot have produced: 3 deg more knee flexion mid-stance
+    bent = load_solution(solved["J4"], model)
+    bent.states[20:31, model.state_names.index("knee_r")] -= np.radians(3.0)
+    v_bent = verify(model, bent)
+    assert not v_bent.consistent and v_bent.one_step_max_deg > 2.0
+    # excitations of the wrong leg: the open-loop simulation departs far from the solution
+    swapped = load_solution(solved["J4"], model)
+    swapped.controls = swapped.controls @ model.control_mirror.T
+    v_swapped = verify(model, swapped)
+    assert v_swapped.rms_joint_angle_deg > 2 * v_good.rms_joint_angle_deg
