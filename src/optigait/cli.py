@@ -228,6 +228,46 @@ def cmd_verify(args: argparse.Namespace) -> int:
     return 0 if v.consistent else 1
 
 
+def cmd_study(args: argparse.Namespace) -> int:
+    """The paper's study: tracking, J2 from it, every other cost from both guesses."""
+    import json
+
+    from .study.config import StudyConfigError, config_from_dict, load_config
+    from .study.report import build_report
+    from .study.runner import STUDY_FILE, StudyError, run_study
+    from .study.summary import kept, read_rows
+
+    if args.report_only:
+        folder = Path(args.report_only)
+        marker = folder / STUDY_FILE
+        if not marker.is_file():
+            raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
+        config = config_from_dict(json.loads(marker.read_text())["config"])
+        print(f"wrote {build_report(folder, config)}")
+        return 0
+    try:
+        config = load_config(args.config)
+    except StudyConfigError as exc:
+        raise UsageError(f"--config: {exc}") from None
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers: must be >= 1, got {args.workers}")
+    folder = Path(args.out)
+    t0 = time.perf_counter()
+    try:
+        run_study(config, folder, scheduler=args.scheduler, workers=args.workers)
+    except StudyError as exc:
+        raise UsageError(str(exc)) from None
+    wall = time.perf_counter() - t0
+    report = build_report(folder, config, wall_time_s=wall)
+    rows = read_rows(folder, config)
+    missing = sorted({r["cost"] for r in rows} - set(kept(rows)))
+    print(f"study finished in {wall:.0f} s; summary {folder / 'summary.csv'}; report {report}")
+    if missing:
+        print(f"no converged solution for: {', '.join(missing)}", file=sys.stderr)
+        return 1
+    return 0
+
+
 class _SpeedAction(argparse.Action):
     def __call__(self, parser, namespace, values, option_string=None):
         setattr(namespace, self.dest, values)
@@ -273,6 +313,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_predict)
+
+    p = sub.add_parser("study", help="the paper's study on Dask: every cost from two guesses, figures, report")
+    p.add_argument("--config", help="study file (TOML); default: the paper's protocol")
+    p.add_argument("--out", default="out/study", help="study folder (default out/study)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    p.add_argument("--report-only", metavar="DIR", help="rebuild figures and report of a study folder")
+    p.set_defaults(func=cmd_study)
 
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),

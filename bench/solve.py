@@ -1,0 +1,84 @@
+"""Benchmark: predictive solves of J1..J8 at 50 nodes from the tracking solution, and how the
+solve time grows with the number of nodes. Prints figures; asserts nothing.
+
+    .venv/bin/python bench/solve.py [--costs J1,J2,...] [--nodes-scan 25,50,100,200] [--ipopt key=value ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # MUMPS's BLAS threads only cost time on 2 cores
+
+from optigait.model import Model  # noqa: E402
+from optigait.pipeline import Settings, guess_from_solution, solve_gait, track  # noqa: E402
+from optigait.problem.costs import COST_FAMILY, family_cost  # noqa: E402
+
+
+def _value(text: str):
+    for cast in (int, float):
+        try:
+            return cast(text)
+        except ValueError:
+            pass
+    return text
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--costs", default=",".join(COST_FAMILY))
+    ap.add_argument("--nodes-scan", default="25,50,100,200")
+    ap.add_argument("--scan-cost", default="J2")
+    ap.add_argument("--scheme", default="euler")
+    ap.add_argument("--ipopt", nargs="*", default=[])
+    args = ap.parse_args()
+    extra = dict(kv.split("=", 1) for kv in args.ipopt)
+    extra = {k: _value(v) for k, v in extra.items()}
+
+    model = Model()
+    settings = Settings(nodes=50, scheme=args.scheme)
+    t0 = time.perf_counter()
+    tracking = track(model, settings, progress=None)
+    print(f"tracking: {tracking.meta['status']}, {tracking.meta['iterations']} it, "
+          f"build {tracking.meta['build_time_s']:.2f} s, solve {tracking.meta['solve_time_s']:.2f} s (wall {time.perf_counter() - t0:.1f} s)")
+    print(f"{'cost':5s} {'status':28s} {'iter':>5s} {'build s':>8s} {'solve s':>8s} {'ms/iter':>8s} {'T/2 s':>7s}")
+    solve_times, totals = [], []
+    for cost in args.costs.split(","):
+        sol = _solve(model, cost, settings, tracking, extra)
+        m = sol.meta
+        solve_times.append(m["solve_time_s"])
+        totals.append(m["solve_time_s"] + m["build_time_s"])
+        print(f"{cost:5s} {m['status']:28s} {m['iterations']:5d} {m['build_time_s']:8.2f} {m['solve_time_s']:8.2f} "
+              f"{1e3 * m['solve_time_s'] / max(m['iterations'], 1):8.1f} {m['half_cycle_duration_s']:7.3f}")
+    print(f"median solve time {statistics.median(solve_times):.2f} s; median build + solve {statistics.median(totals):.2f} s")
+
+    if args.nodes_scan:
+        print(f"\nsolve time against nodes ({args.scan_cost}, from the tracking solution resampled):")
+        print(f"{'nodes':>5s} {'status':28s} {'iter':>5s} {'build s':>8s} {'solve s':>8s} {'ms/iter':>8s}")
+        for n in (int(v) for v in args.nodes_scan.split(",")):
+            s = Settings(nodes=n, scheme=args.scheme)
+            sol = _solve(model, args.scan_cost, s, tracking, extra)
+            m = sol.meta
+            print(f"{n:5d} {m['status']:28s} {m['iterations']:5d} {m['build_time_s']:8.2f} {m['solve_time_s']:8.2f} "
+                  f"{1e3 * m['solve_time_s'] / max(m['iterations'], 1):8.1f}")
+
+
+def _solve(model, cost, settings, tracking, extra):
+    import dataclasses
+
+    from optigait import solve as solve_module
+
+    saved = dict(solve_module.DEFAULT_IPOPT)
+    solve_module.DEFAULT_IPOPT.update(extra)
+    try:
+        return solve_gait(model, [family_cost(cost)], settings, guess_from_solution(tracking, settings), progress=None)
+    finally:
+        solve_module.DEFAULT_IPOPT.clear()
+        solve_module.DEFAULT_IPOPT.update(saved)
+
+
+if __name__ == "__main__":
+    main()

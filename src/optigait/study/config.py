@@ -1,0 +1,141 @@
+"""Study configuration: a TOML file whose defaults are the paper's protocol.
+
+    speed = 1.1            # m/s
+    nodes = 50
+    scheme = "euler"
+    tolerance = 1e-6
+    first = "J2"           # solved from the tracking solution first
+    costs = ["J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8"]
+    guesses = ["tracking", "J2"]   # every other cost starts from each of these
+
+    [[custom]]             # optional extra costs of the family, Eq. 9
+    name = "p5_volume"
+    p = 5.0
+    weighting = "volume"
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import tomllib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from ..pipeline import Settings, SettingsError
+from ..problem.costs import COST_FAMILY, CostError, Effort, family_cost
+
+ALLOWED_KEYS = ("speed", "nodes", "scheme", "tolerance", "max_iterations", "first", "costs", "guesses", "custom")
+CUSTOM_KEYS = ("name", "p", "weighting")
+
+
+class StudyConfigError(ValueError):
+    """A bad study file; the message names the key."""
+
+
+@dataclass(frozen=True)
+class CustomCost:
+    name: str
+    p: float
+    weighting: str = "unit"
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    speed: float = 1.1
+    nodes: int = 50
+    scheme: str = "euler"
+    tolerance: float = 1e-6
+    max_iterations: int = 3000
+    first: str = "J2"
+    costs: tuple[str, ...] = tuple(COST_FAMILY)
+    guesses: tuple[str, ...] = ("tracking", "J2")
+    custom: tuple[CustomCost, ...] = field(default_factory=tuple)
+
+    def __post_init__(self):
+        try:
+            self.settings()
+        except SettingsError as exc:
+            raise StudyConfigError(str(exc).replace("--max-iter", "max_iterations").replace("--tol", "tolerance").lstrip("-")) from None
+        known = set(COST_FAMILY) | {c.name for c in self.custom}
+        for c in self.custom:
+            if c.name in COST_FAMILY or c.name == "tracking":
+                raise StudyConfigError(f"custom.name: {c.name!r} is taken (J1..J8 and 'tracking' are reserved)")
+            try:
+                Effort(exponent=c.p, weighting=c.weighting, name=c.name)
+            except CostError as exc:
+                raise StudyConfigError(f"custom.{exc}") from None
+        for name in self.costs:
+            if name not in known:
+                raise StudyConfigError(
+                    f"costs: the family does not define {name!r} (allowed: {', '.join(sorted(known))}; add others under [[custom]])"
+                )
+        if self.first not in self.costs:
+            raise StudyConfigError(f"first: {self.first!r} must be one of costs ({', '.join(self.costs)})")
+        for g in self.guesses:
+            if g != "tracking" and g != self.first:
+                raise StudyConfigError(f"guesses: {g!r} is not allowed (allowed: 'tracking', {self.first!r})")
+        if not self.guesses:
+            raise StudyConfigError("guesses: at least one guess is needed")
+
+    def settings(self) -> Settings:
+        return Settings(speed=self.speed, nodes=self.nodes, scheme=self.scheme, tolerance=self.tolerance, max_iterations=self.max_iterations)
+
+    def cost(self, name: str):
+        for c in self.custom:
+            if c.name == name:
+                return Effort(exponent=c.p, weighting=c.weighting, name=c.name)
+        return family_cost(name)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["costs"] = list(self.costs)
+        d["guesses"] = list(self.guesses)
+        d["custom"] = [asdict(c) for c in self.custom]
+        return d
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+def load_config(path: str | Path | None) -> StudyConfig:
+    if path is None:
+        return StudyConfig()
+    path = Path(path)
+    if not path.is_file():
+        raise StudyConfigError(f"study file '{path}': not found")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise StudyConfigError(f"study file '{path}': not valid TOML ({exc})") from None
+    return config_from_dict(doc)
+
+
+def config_from_dict(doc: dict) -> StudyConfig:
+    for key in doc:
+        if key not in ALLOWED_KEYS:
+            raise StudyConfigError(f"{key}: unknown key (allowed: {', '.join(ALLOWED_KEYS)})")
+    kw = dict(doc)
+    for key in ("costs", "guesses"):
+        if key in kw:
+            if not isinstance(kw[key], list) or not all(isinstance(v, str) for v in kw[key]):
+                raise StudyConfigError(f"{key}: must be a list of names")
+            kw[key] = tuple(kw[key])
+    customs = []
+    for i, c in enumerate(kw.pop("custom", [])):
+        if not isinstance(c, dict):
+            raise StudyConfigError(f"custom[{i}]: must be a table with {', '.join(CUSTOM_KEYS)}")
+        for key in c:
+            if key not in CUSTOM_KEYS:
+                raise StudyConfigError(f"custom[{i}].{key}: unknown key (allowed: {', '.join(CUSTOM_KEYS)})")
+        if "name" not in c or "p" not in c:
+            raise StudyConfigError(f"custom[{i}]: needs name and p")
+        customs.append(CustomCost(str(c["name"]), c["p"], c.get("weighting", "unit")))
+    kw["custom"] = tuple(customs)
+    for key, typ in (("speed", (int, float)), ("tolerance", (int, float)), ("nodes", int), ("max_iterations", int), ("scheme", str), ("first", str)):
+        if key in kw and (isinstance(kw[key], bool) or not isinstance(kw[key], typ)):
+            raise StudyConfigError(f"{key}: wrong type {type(kw[key]).__name__}")
+    for key in ("speed", "tolerance"):
+        if key in kw:
+            kw[key] = float(kw[key])
+    return StudyConfig(**kw)

@@ -1,0 +1,223 @@
+"""The study's figures (in the paper's layout) and its self-contained report.html."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import os
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..model import Model
+from ..plots.gait import activation_figure, angles_grf_figure, stick_figure
+from ..results import SolutionError, load_solution
+from .config import StudyConfig
+from .summary import (
+    KNEE_FLEXION_THRESHOLD_DEG,
+    PAPER_FLEXED,
+    PAPER_STRAIGHT,
+    kept,
+    read_rows,
+    table1,
+    table2,
+    write_summary,
+    write_tables,
+)
+from .tasks import task_folder
+
+UNIT = ("J1", "J2", "J3", "J4")
+VOLUME = ("J5", "J6", "J7", "J8")
+
+
+def _kept_solutions(model: Model, folder: Path, rows: list[dict]) -> dict:
+    out = {}
+    for cost, r in kept(rows).items():
+        try:
+            out[cost] = load_solution(task_folder(folder, r["task"]), model)
+        except SolutionError:
+            pass
+    return out
+
+
+def _fig4(model: Model, sols: dict) -> Figure:
+    groups = [n[:-2] for n in model.muscle_names if n.endswith("_r")]
+    fig = Figure(figsize=(10, 14), layout="constrained")
+    axes = fig.subplots(len(groups), 2, sharex=True, sharey=True)
+    for col, family in enumerate((VOLUME, UNIT)):
+        for cost in family:
+            if cost not in sols:
+                continue
+            full = sols[cost].full_cycle(model)
+            pct = 100 * (full.time - full.time[0]) / full.duration
+            for row, g in enumerate(groups):
+                axes[row, col].plot(pct, full.column(f"a_{g}_r"), label=cost)
+        for row, g in enumerate(groups):
+            axes[row, col].set_ylabel(g, fontsize=9)
+            axes[row, col].set_ylim(0, 1)
+            axes[row, col].grid(alpha=0.3)
+        axes[0, col].set_title("volume weights (J5-J8)" if col == 0 else "unit weights (J1-J4)")
+        if axes[0, col].get_legend_handles_labels()[0]:
+            axes[0, col].legend(fontsize=7, ncol=4)
+        axes[-1, col].set_xlabel("gait cycle (%)")
+    fig.suptitle("Fig. 4: muscle activations, right leg")
+    return fig
+
+
+def _fig3(model: Model, sols: dict) -> Figure:
+    fig = Figure(figsize=(12, 7), layout="constrained")
+    axes = fig.subplots(2, 1)
+    for ax, (cost, text) in zip(axes, (("J6", "p = 2, volume weights (J6)"), ("J3", "p = 3, unit weights (J3)"))):
+        if cost in sols:
+            stick_figure(model, sols[cost], title=text, ax=ax)
+        else:
+            ax.set_title(f"{text}: no converged solution")
+            ax.axis("off")
+    fig.suptitle("Fig. 3: stick figures")
+    return fig
+
+
+def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Figure]:
+    figs = {
+        "fig1_volume_weights": angles_grf_figure(model, {c: sols[c] for c in VOLUME if c in sols}, "Fig. 1: volume weights (J5-J8)"),
+        "fig2_unit_weights": angles_grf_figure(model, {c: sols[c] for c in UNIT if c in sols}, "Fig. 2: unit weights (J1-J4)"),
+        "fig3_stick_figures": _fig3(model, sols),
+        "fig4_activations": _fig4(model, sols),
+    }
+    out = Path(folder) / "figures"
+    out.mkdir(exist_ok=True)
+    for name, fig in figs.items():
+        for ext in ("png", "svg"):
+            tmp = out / f".{name}.tmp.{ext}"
+            fig.savefig(tmp, dpi=90)
+            os.replace(tmp, out / f"{name}.{ext}")
+    return figs
+
+
+def comparison(rows: list[dict]) -> list[str]:
+    """Cost-by-cost verdicts against the paper, from the numbers."""
+    lines = []
+    best = kept(rows)
+    agree = 0
+    judged = 0
+    for cost in UNIT + VOLUME:
+        paper = "flexed (>= 20 deg)" if cost in PAPER_FLEXED else "nearly straight" if cost in PAPER_STRAIGHT else "-"
+        r = best.get(cost)
+        if r is None:
+            if any(row["cost"] == cost for row in rows):
+                lines.append(f"{cost}: no converged solution, so no verdict (paper: {paper}).")
+            continue
+        knee = r["peak_stance_knee_flexion_deg"]
+        if knee is None:
+            lines.append(f"{cost}: no stance phase found in the kept solution (paper: {paper}).")
+            continue
+        ours = "flexed (>= 20 deg)" if knee >= KNEE_FLEXION_THRESHOLD_DEG else "nearly straight"
+        judged += 1
+        same = ours == paper
+        agree += same
+        lines.append(
+            f"{cost} (p = {r['p']:g}, {r['weighting']} weights): peak stance knee flexion {knee:.1f} deg, {ours}; "
+            f"paper: {paper} -> {'agrees' if same else 'DIFFERS'}. Peak Vasti activation {r['peak_vasti_activation']:.3f}, "
+            f"impact GRF peak {_fmt(r['impact_peak_grf_bw'])} BW."
+        )
+    if judged:
+        lines.append(f"Knee-flexion class agrees with the paper for {agree} of {judged} costs.")
+    t2, corr = table2(rows)
+    if corr is None:
+        lines.append("Correlation of knee flexion and Vasti activation: not enough converged costs to compute it.")
+    else:
+        strength = "strong" if abs(corr) >= 0.7 else "moderate" if abs(corr) >= 0.4 else "weak"
+        lines.append(
+            f"Correlation of peak stance knee flexion with peak Vasti activation over {len(t2)} costs: r = {corr:.3f} "
+            f"({strength}, {'positive' if corr > 0 else 'negative'}); the paper reports a strong correlation."
+        )
+    flexed = [r["impact_peak_grf_bw"] for c, r in best.items() if c in UNIT + VOLUME and r["peak_stance_knee_flexion_deg"] is not None
+              and r["peak_stance_knee_flexion_deg"] >= KNEE_FLEXION_THRESHOLD_DEG and r["impact_peak_grf_bw"] is not None]
+    straight = [r["impact_peak_grf_bw"] for c, r in best.items() if c in UNIT + VOLUME and r["peak_stance_knee_flexion_deg"] is not None
+                and r["peak_stance_knee_flexion_deg"] < KNEE_FLEXION_THRESHOLD_DEG and r["impact_peak_grf_bw"] is not None]
+    if flexed and straight:
+        lines.append(
+            f"Impact GRF peak: {np.mean(straight):.2f} BW on average for the straighter-legged solutions vs "
+            f"{np.mean(flexed):.2f} BW for the flexed ones (the paper: straight-legged solutions had high impact peaks)."
+        )
+    two = {}
+    for r in rows:
+        if r["converged"] and r["objective"] is not None and r["cost"] not in ("tracking",):
+            two.setdefault(r["cost"], []).append(r["objective"])
+    diff = [c for c, objs in two.items() if len(objs) > 1 and (max(objs) - min(objs)) > 1e-3 * abs(min(objs))]
+    same = [c for c, objs in two.items() if len(objs) > 1 and c not in diff]
+    if diff or same:
+        lines.append(
+            f"The two guesses gave different optima (objective differs by > 0.1 %) for {', '.join(diff) or 'none'} and "
+            f"the same for {', '.join(same) or 'none'} (the paper: different for J1, J4, J5, J8; the same for J2, J3, J7)."
+        )
+    failed = [r["task"] for r in rows if not r["converged"]]
+    if failed:
+        lines.append(f"Failed or not converged, never used as a result: {', '.join(failed)}.")
+    return lines
+
+
+def _fmt(v, spec=".2f"):
+    return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, spec)
+
+
+def _img(fig: Figure) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
+    return f'<img alt="figure" src="data:image/png;base64,{base64.b64encode(buf.getvalue()).decode()}">'
+
+
+def _table(rows: list[dict], cols: list[str]) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(_cell(r.get(c)))}</td>" for c in cols) + "</tr>" for r in rows
+    )
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _cell(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return "-" if v is None else str(v)
+
+
+def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None) -> Path:
+    """summary.csv, tables, figures and report.html from the saved solves alone."""
+    folder = Path(folder)
+    model = Model()
+    rows = read_rows(folder, config)
+    write_summary(folder, rows)
+    write_tables(folder, rows)
+    sols = _kept_solutions(model, folder, rows)
+    figs = make_figures(model, folder, sols)
+    t2, corr = table2(rows)
+    stats_cols = ["task", "cost", "guess", "status", "converged", "objective", "iterations", "solve_time_s", "kept", "local_minimum",
+                  "peak_stance_knee_flexion_deg", "peak_vasti_activation", "impact_peak_grf_bw", "stance_fraction"]
+    solved = [r for r in rows if r["solve_time_s"] is not None]
+    timing = (
+        f"{len(solved)} solves; median solve time {np.median([r['solve_time_s'] for r in solved]):.1f} s"
+        if solved else "no solves"
+    ) + (f"; study wall time {wall_time_s:.0f} s" if wall_time_s else "")
+    parts = [
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>optigait study</title>",
+        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;font-size:12px}"
+        "td,th{border:1px solid #bbb;padding:2px 6px}img{max-width:100%}.bad{color:#b00}</style></head><body>",
+        "<h1>optigait: optimality principles for gait (Ackermann &amp; van den Bogert 2010)</h1>",
+        f"<p>Configuration: {html.escape(str(config.to_dict()))}<br>{html.escape(timing)}</p>",
+        "<h2>Compared with the paper</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in comparison(rows)) + "</ul>",
+        "<h2>Table 1: cost functions</h2>" + _table(table1(), ["cost", "p", "weights"]),
+        "<h2>Table 2: stance knee flexion vs peak Vasti activation</h2>"
+        + _table(t2, ["cost", "p", "weighting", "knee_flexion_deg", "vasti_activation"])
+        + f"<p>Pearson correlation: {'-' if corr is None else f'{corr:.3f}'}</p>",
+        "<h2>Solves</h2>" + _table(rows, stats_cols),
+    ]
+    for name, fig in figs.items():
+        parts.append(f"<h2>{html.escape(name)}</h2>{_img(fig)}")
+    parts.append("</body></html>")
+    path = folder / "report.html"
+    tmp = folder / ".report.html.tmp"
+    tmp.write_text("\n".join(parts))
+    os.replace(tmp, path)
+    return path

@@ -1,0 +1,115 @@
+"""Run a study on Dask distributed: a local cluster sized to the machine, or an existing one."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+from ..model import Model
+from .config import StudyConfig
+from .tasks import plan, run_task
+
+STUDY_FILE = "study.json"
+
+
+class StudyError(RuntimeError):
+    """The study cannot run as asked; the message says why in one line."""
+
+
+def prepare_folder(folder: Path, config: StudyConfig) -> None:
+    """Create the study folder, or check that an existing one was made by this configuration."""
+    folder = Path(folder)
+    marker = folder / STUDY_FILE
+    model_digest = Model().params.digest()
+    record = {"config": config.to_dict(), "config_digest": config.digest(), "model_digest": model_digest}
+    if marker.is_file():
+        old = json.loads(marker.read_text())
+        if old.get("config_digest") != record["config_digest"] or old.get("model_digest") != model_digest:
+            raise StudyError(
+                f"study folder '{folder}' was made by a different configuration (digest {old.get('config_digest')}, "
+                f"this one {record['config_digest']}); use another folder"
+            )
+        return
+    if folder.exists() and any(folder.iterdir()):
+        raise StudyError(f"study folder '{folder}' exists and is not a study folder; use an empty or new folder")
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = folder / f".{STUDY_FILE}.tmp"
+    tmp.write_text(json.dumps(record, indent=2) + "\n")
+    os.replace(tmp, marker)
+
+
+def _client(scheduler: str | None, workers: int | None):
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            return Client(scheduler, timeout="10s"), None
+        except (OSError, TimeoutError) as exc:
+            raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"},
+    )
+    return Client(cluster), cluster
+
+
+def _bar(done: int, total: int, width: int = 30) -> str:
+    filled = int(width * done / max(total, 1))
+    return f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total}"
+
+
+def run_study(
+    config: StudyConfig,
+    folder: str | Path,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    stream: TextIO = sys.stdout,
+) -> list[dict]:
+    """Run every task not yet finished; return the metadata of all tasks in plan order."""
+    from distributed import as_completed
+
+    folder = Path(folder)
+    prepare_folder(folder, config)
+    tasks = plan(config)
+    client, cluster = _client(scheduler, workers)
+    t0 = time.perf_counter()
+    try:
+        futures = {}
+        for task in tasks:
+            deps = [futures[d] for d in task.depends]
+            futures[task.id] = client.submit(run_task, task, str(folder.resolve()), config.to_dict(), *deps, key=f"optigait-{task.id}-{time.time_ns()}", pure=False, retries=0)
+        ids = {f.key: tid for tid, f in futures.items()}
+        results = {}
+        for fut in as_completed(list(futures.values())):
+            meta = fut.result()
+            tid = ids[fut.key]
+            results[tid] = meta
+            stream.write(_line(tid, meta) + f"   {_bar(len(results), len(tasks))}  {time.perf_counter() - t0:.0f} s\n")
+            stream.flush()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return [results[t.id] for t in tasks]
+
+
+def _line(task_id: str, meta: dict) -> str:
+    if meta.get("skipped"):
+        state = "finished earlier"
+    elif meta.get("converged"):
+        state = "converged"
+    else:
+        state = "NOT CONVERGED"
+    obj = meta.get("objective")
+    it = meta.get("iterations")
+    t = meta.get("solve_time_s")
+    return (
+        f"{task_id:22s} {state:16s} {str(meta.get('status'))[:40]:40s} objective "
+        f"{obj if obj is None else f'{obj:.6g}':>12} iterations {it if it is not None else '-':>5} "
+        f"time {f'{t:.1f} s' if t is not None else '-':>8}"
+    )

@@ -1,0 +1,139 @@
+"""summary.csv, the choice of the kept solution per cost, and the paper's Tables 1 and 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..problem.costs import COST_FAMILY
+from ..results.solution import META_FILE
+from .config import StudyConfig
+from .tasks import plan, task_folder
+
+COLUMNS = (
+    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "iterations",
+    "solve_time_s", "build_time_s", "kept", "local_minimum", "peak_stance_knee_flexion_deg",
+    "peak_vasti_activation", "impact_peak_grf_bw", "stance_fraction", "half_cycle_duration_s",
+)
+
+# the paper's section 4: stance knee flexion of 20 deg or more for these costs, straight-legged for the others
+PAPER_FLEXED = ("J2", "J3", "J4", "J8")
+PAPER_STRAIGHT = ("J1", "J5", "J6", "J7")
+KNEE_FLEXION_THRESHOLD_DEG = 20.0
+
+
+def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
+    rows = []
+    for task in plan(config):
+        path = task_folder(folder, task.id) / META_FILE
+        try:
+            meta = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError):
+            meta = {"status": "missing (not run)", "converged": False}
+        if task.cost:
+            cost = config.cost(task.cost)
+            p, weighting = cost.exponent, cost.weighting
+        else:
+            p, weighting = None, None
+        m = meta.get("metrics", {}) or {}
+        rows.append({
+            "task": task.id,
+            "cost": task.cost or "tracking",
+            "p": p,
+            "weighting": weighting,
+            "guess": task.guess or "Winter kinematics",
+            "status": meta.get("status"),
+            "converged": bool(meta.get("converged", False)),
+            "objective": meta.get("objective"),
+            "iterations": meta.get("iterations"),
+            "solve_time_s": meta.get("solve_time_s"),
+            "build_time_s": meta.get("build_time_s"),
+            "kept": False,
+            "local_minimum": False,
+            "peak_stance_knee_flexion_deg": m.get("peak_stance_knee_flexion_deg"),
+            "peak_vasti_activation": m.get("peak_vasti_activation"),
+            "impact_peak_grf_bw": m.get("impact_peak_grf_bw"),
+            "stance_fraction": m.get("stance_fraction"),
+            "half_cycle_duration_s": meta.get("half_cycle_duration_s"),
+        })
+    choose_kept(rows)
+    return rows
+
+
+def choose_kept(rows: list[dict]) -> None:
+    """Per cost, keep the converged solve with the lowest objective; the other converged
+    solves of that cost are local minima. Failed or non-converged solves are never kept."""
+    by_cost: dict[str, list[dict]] = {}
+    for r in rows:
+        by_cost.setdefault(r["cost"], []).append(r)
+    for group in by_cost.values():
+        ok = [r for r in group if r["converged"] and r["objective"] is not None]
+        if not ok:
+            continue
+        best = min(ok, key=lambda r: r["objective"])
+        for r in ok:
+            r["kept"] = r is best
+            r["local_minimum"] = r is not best
+
+
+def kept(rows: list[dict]) -> dict[str, dict]:
+    return {r["cost"]: r for r in rows if r["kept"]}
+
+
+def write_summary(folder: Path, rows: list[dict]) -> Path:
+    path = Path(folder) / "summary.csv"
+    tmp = path.with_name(".summary.csv.tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
+    os.replace(tmp, path)
+    return path
+
+
+def table1() -> list[dict]:
+    return [{"cost": name, "p": p, "weights": "1" if w == "unit" else "V_i (muscle volume)"} for name, (p, w) in COST_FAMILY.items()]
+
+
+def table2(rows: list[dict]) -> tuple[list[dict], float | None]:
+    """Stance knee flexion vs peak Vasti activation of the kept solution of every predictive
+    cost, and their Pearson correlation coefficient."""
+    out = []
+    for cost, r in kept(rows).items():
+        if cost == "tracking":
+            continue
+        knee, vasti = r["peak_stance_knee_flexion_deg"], r["peak_vasti_activation"]
+        if knee is None or vasti is None:
+            continue
+        out.append({"cost": cost, "p": r["p"], "weighting": r["weighting"], "knee_flexion_deg": knee, "vasti_activation": vasti})
+    if len(out) < 3:
+        return out, None
+    k = np.array([o["knee_flexion_deg"] for o in out])
+    v = np.array([o["vasti_activation"] for o in out])
+    if np.std(k) == 0 or np.std(v) == 0:
+        return out, None
+    r = float(np.corrcoef(k, v)[0, 1])
+    return out, (r if math.isfinite(r) else None)
+
+
+def write_tables(folder: Path, rows: list[dict]) -> None:
+    t2, r = table2(rows)
+    for name, data, cols in (
+        ("table1.csv", table1(), ("cost", "p", "weights")),
+        ("table2.csv", t2, ("cost", "p", "weighting", "knee_flexion_deg", "vasti_activation")),
+    ):
+        path = Path(folder) / name
+        tmp = path.with_name(f".{name}.tmp")
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=cols)
+            w.writeheader()
+            w.writerows(data)
+            if name == "table2.csv":
+                fh.write(f"# Pearson correlation of knee flexion and Vasti activation: {'' if r is None else f'{r:.4f}'}\n")
+        os.replace(tmp, path)

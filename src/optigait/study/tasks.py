@@ -1,0 +1,134 @@
+"""The study's solves as tasks: the plan (who starts from whom) and one task's work.
+
+A task is finished when its folder ``solves/<id>/`` holds a ``solution.json`` whose task
+digest equals the task's: that folder is written atomically, so a killed study loses only the
+solves that were running, and a re-run skips everything finished with the same configuration.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import traceback
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from ..model import Model
+from ..results import SolutionError, load_solution
+from ..results.solution import META_FILE
+from .config import StudyConfig
+
+SOLVES = "solves"
+TRACKING = "tracking"
+
+
+@dataclass(frozen=True)
+class Task:
+    id: str
+    kind: str  # "track" or "predict"
+    cost: str | None
+    guess: str | None  # id of the task whose solution is the initial guess
+    depends: tuple[str, ...]
+
+    def digest(self, config: StudyConfig, model_digest: str) -> str:
+        spec = {
+            "task": asdict(self),
+            "settings": asdict(config.settings()),
+            "cost": config.cost(self.cost).describe() if self.cost else "winter_tracking",
+            "model": model_digest,
+        }
+        return hashlib.sha256(json.dumps(spec, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def plan(config: StudyConfig) -> list[Task]:
+    """The paper's protocol in dependency order: tracking; the first cost from tracking;
+    every other cost from each guess (tracking, the first cost's solution)."""
+    first = f"{config.first}-from-{TRACKING}"
+    tasks = [Task(TRACKING, "track", None, None, ()), Task(first, "predict", config.first, TRACKING, (TRACKING,))]
+    for cost in config.costs:
+        if cost == config.first:
+            continue
+        for g in config.guesses:
+            source = TRACKING if g == TRACKING else first
+            tasks.append(Task(f"{cost}-from-{g}", "predict", cost, source, (source,)))
+    return tasks
+
+
+def task_folder(study: Path, task_id: str) -> Path:
+    return Path(study) / SOLVES / task_id
+
+
+def finished(study: Path, task: Task, digest: str) -> dict | None:
+    """The saved metadata of a finished task with this digest, else None."""
+    path = task_folder(study, task.id) / META_FILE
+    try:
+        meta = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    return meta if meta.get("task", {}).get("digest") == digest else None
+
+
+def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
+    """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
+    results of the tasks it depends on; Dask passes them so that the order is respected."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from ..analysis.metrics import gait_metrics
+    from ..pipeline import guess_from_solution, solve_gait, track
+    from .config import config_from_dict
+
+    config = config_from_dict(config_dict)
+    model = Model()
+    digest = task.digest(config, model.params.digest())
+    done = finished(Path(study), task, digest)
+    if done is not None:
+        return dict(done, skipped=True)
+    folder = task_folder(Path(study), task.id)
+    settings = config.settings()
+    try:
+        if task.kind == "track":
+            sol = track(model, settings, progress=None)
+        else:
+            try:
+                guess = load_solution(task_folder(Path(study), task.guess), model)
+            except SolutionError as exc:
+                raise RuntimeError(f"guess {task.guess} has no solution: {exc}") from None
+            sol = solve_gait(
+                model,
+                [config.cost(task.cost)],
+                settings,
+                guess_from_solution(guess, settings),
+                progress=None,
+                guess_description=f"study task {task.guess}",
+            )
+            sol.meta["guess_converged"] = guess.converged
+        try:
+            sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
+        except (ValueError, IndexError) as exc:
+            sol.meta["metrics"] = {"error": str(exc)}
+        sol.meta["task"] = dict(asdict(task), digest=digest)
+        sol.save(folder)
+        return dict(sol.meta, skipped=False)
+    except Exception as exc:  # a failed solve is a result too: recorded, never chosen
+        meta = {
+            "status": f"failed: {type(exc).__name__}: {exc}",
+            "converged": False,
+            "objective": None,
+            "iterations": None,
+            "task": dict(asdict(task), digest=digest),
+            "traceback": traceback.format_exc(),
+        }
+        _write_failure(folder, meta)
+        return dict(meta, skipped=False)
+
+
+def _write_failure(folder: Path, meta: dict) -> None:
+    import shutil
+    import tempfile
+
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+    (tmp / META_FILE).write_text(json.dumps(meta, indent=2) + "\n")
+    if folder.exists():
+        shutil.rmtree(folder)
+    os.replace(tmp, folder)
