@@ -1,0 +1,50 @@
+"""Benchmark: the full paper study (tracking + J2 + 7 costs x 2 guesses at 50 nodes) on a local
+Dask cluster. Prints the wall time, the per-solve figures and the report's verdicts.
+
+    .venv/bin/python bench/study.py [--out out/bench-study] [--workers N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+from optigait.study.config import StudyConfig  # noqa: E402
+from optigait.study.report import build_report, comparison  # noqa: E402
+from optigait.study.runner import run_study  # noqa: E402
+from optigait.study.summary import read_rows  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="out/bench-study")
+    ap.add_argument("--workers", type=int)
+    args = ap.parse_args()
+    shutil.rmtree(args.out, ignore_errors=True)  # a benchmark measures a run from scratch
+    config = StudyConfig()
+    t0 = time.perf_counter()
+    run_study(config, args.out, workers=args.workers)
+    wall = time.perf_counter() - t0
+    build_report(args.out, config, wall_time_s=wall)
+    rows = read_rows(args.out, config)
+    times = [r["solve_time_s"] for r in rows if r["solve_time_s"] is not None]
+    print(f"\nstudy wall time {wall:.1f} s for {len(rows)} solves on {args.workers or os.cpu_count()} workers; "
+          f"median solve {statistics.median(times):.1f} s, sum of solve times {sum(times):.1f} s")
+    print(f"{'task':22s} {'conv':5s} {'objective':>12s} {'iter':>5s} {'solve s':>8s} {'kept':5s} {'knee deg':>8s} {'vasti':>6s} {'impact BW':>9s} {'stance':>6s}")
+    for r in rows:
+        f = lambda v, s: "-" if v is None else format(v, s)  # noqa: E731
+        print(f"{r['task']:22s} {str(r['converged']):5s} {f(r['objective'], '12.5g')} {f(r['iterations'], '5d')} "
+              f"{f(r['solve_time_s'], '8.1f')} {str(r['kept']):5s} {f(r['peak_stance_knee_flexion_deg'], '8.1f')} "
+              f"{f(r['peak_vasti_activation'], '6.3f')} {f(r['impact_peak_grf_bw'], '9.2f')} {f(r['stance_fraction'], '6.2f')}")
+    print("\nCompared with the paper:")
+    for line in comparison(rows):
+        print(f"  - {line}")
+
+
+if __name__ == "__main__":
+    main()

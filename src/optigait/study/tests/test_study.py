@@ -1,0 +1,173 @@
+"""The study through the real Dask path, on a coarse mesh with two costs."""
+
+import csv
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from optigait.study.config import StudyConfigError, config_from_dict
+
+SMALL = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "J4"]\n'
+FAILING = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
+
+
+def study(*args, env=None, **kw):
+    e = dict(os.environ, OMP_NUM_THREADS="1", **(env or {}))
+    return subprocess.run([sys.executable, "-m", "optigait", "study", *args], capture_output=True, text=True, env=e, **kw)
+
+
+def rows(folder: Path) -> list[dict]:
+    with open(folder / "summary.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    root = tmp_path_factory.mktemp("study")
+    cfg = root / "small.toml"
+    cfg.write_text(SMALL)
+    out = root / "run"
+    r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
+    return {"cfg": cfg, "out": out, "result": r, "root": root}
+
+
+def test_small_study_produces_summary_figures_and_report(small):
+    r, out = small["result"], small["out"]
+    assert r.returncode == 0, r.stderr
+    table = rows(out)
+    assert [t["task"] for t in table] == ["tracking", "J2-from-tracking", "J4-from-tracking", "J4-from-J2"]
+    assert all(t["converged"] == "True" for t in table)
+    j4 = [t for t in table if t["cost"] == "J4"]
+    assert sum(t["kept"] == "True" for t in j4) == 1 and sum(t["local_minimum"] == "True" for t in j4) == 1
+    kept = next(t for t in j4 if t["kept"] == "True")
+    assert float(kept["objective"]) == min(float(t["objective"]) for t in j4)
+    for name in ("fig1_volume_weights", "fig2_unit_weights", "fig3_stick_figures", "fig4_activations"):
+        for ext in ("png", "svg"):
+            assert (out / "figures" / f"{name}.{ext}").stat().st_size > 1000
+    report = (out / "report.html").read_text()
+    assert "Compared with the paper" in report and "data:image/png;base64," in report and "Table 2" in report
+    assert "J2 (p = 2, unit weights): peak stance knee flexion" in report
+    # one line per solve and a bar over the study
+    lines = [l for l in r.stdout.splitlines() if "] " in l and "/4" in l]
+    assert len(lines) == 4 and lines[-1].count("#") == 30
+
+
+def test_report_only_rebuilds_from_saved_solves(small):
+    out = small["out"]
+    (out / "report.html").unlink()
+    r = study("--report-only", str(out))
+    assert r.returncode == 0 and (out / "report.html").is_file()
+
+
+def test_rerun_skips_finished_solves(small):
+    r = study("--config", str(small["cfg"]), "--out", str(small["out"]), "--workers", "2")
+    assert r.returncode == 0
+    assert r.stdout.count("finished earlier") == 4
+
+
+def test_killed_study_resumes_with_the_same_results(small):
+    out = small["root"] / "killed"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "optigait", "study", "--config", str(small["cfg"]), "--out", str(out), "--workers", "2"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
+        env=dict(os.environ, OMP_NUM_THREADS="1"),
+    )
+    line = p.stdout.readline()  # the first finished solve (tracking)
+    assert "tracking" in line
+    os.killpg(p.pid, signal.SIGKILL)  # the whole process group: the study and its workers
+    p.wait()
+    done_before = sorted(d.name for d in (out / "solves").iterdir() if not d.name.startswith("."))
+    assert "tracking" in done_before and len(done_before) < 4
+    r = study("--config", str(small["cfg"]), "--out", str(out), "--workers", "2")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("finished earlier") == len(done_before)
+    again, ref = rows(out), rows(small["out"])
+    for a, b in zip(again, ref):
+        assert a["task"] == b["task"] and a["converged"] == b["converged"] and a["kept"] == b["kept"]
+        assert float(a["objective"]) == pytest.approx(float(b["objective"]), rel=1e-9)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    procs = [subprocess.Popen(dask + ["--host", "127.0.0.1", "--port", str(port), "--dashboard-address", ":0"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]
+    try:
+        time.sleep(3)
+        for _ in range(2):
+            procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1",
+                                           "--dashboard-address", ":0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
+        cfg = tmp_path / "failing.toml"
+        cfg.write_text(FAILING)
+        out = tmp_path / "run"
+        r = study("--config", str(cfg), "--out", str(out), "--scheduler", addr, timeout=600)
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+    assert r.returncode == 1  # a cost without a converged solution
+    table = {t["task"]: t for t in rows(out)}
+    bad = table["sqrt-from-tracking"]
+    assert bad["converged"] == "False" and bad["kept"] == "False" and bad["local_minimum"] == "False"
+    assert table["J2-from-tracking"]["converged"] == "True"
+    report = (out / "report.html").read_text()
+    assert "Failed or not converged, never used as a result: sqrt-from-tracking" in report
+    assert "NOT CONVERGED" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("colour = 1\n", "colour: unknown key"),
+        ('costs = ["J2", "J11"]\n', "costs: the family does not define 'J11'"),
+        ("nodes = 2\n", "nodes: must be a whole number >= 5"),
+        ('guesses = ["J7"]\n', "guesses: 'J7' is not allowed"),
+    ],
+)
+def test_bad_study_files(tmp_path, text, words):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(text)
+    out = tmp_path / "out"
+    r = study("--config", str(cfg), "--out", str(out))
+    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
+    r = study("--config", str(small["cfg"]), "--out", str(tmp_path / "x"), "--scheduler", f"tcp://127.0.0.1:{_free_port()}")
+    assert r.returncode == 2 and "--scheduler: cannot reach" in r.stderr
+    other = tmp_path / "other.toml"
+    other.write_text(SMALL.replace("nodes = 25", "nodes = 30"))
+    before = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
+    r = study("--config", str(other), "--out", str(small["out"]))
+    assert r.returncode == 2 and "different configuration" in r.stderr
+    after = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
+    assert before == after  # nothing finished was overwritten
+
+
+def test_defaults_are_the_papers_protocol():
+    c = config_from_dict({})
+    assert c.speed == 1.1 and c.nodes == 50 and c.scheme == "euler" and c.first == "J2"
+    assert c.costs == ("J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8") and c.guesses == ("tracking", "J2")
+    from optigait.study.tasks import plan
+
+    tasks = plan(c)
+    assert len(tasks) == 2 + 7 * 2  # tracking, J2, and the other seven costs from two guesses
+    with pytest.raises(StudyConfigError, match="custom.name"):
+        config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
