@@ -19,6 +19,8 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) bench/model_eval.py
+	$(PY) bench/solve.py
+	$(PY) bench/study.py
 
 clean:
 	rm -rf $(VENV) out

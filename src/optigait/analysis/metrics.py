@@ -19,7 +19,8 @@ class GaitMetrics:
     impact_peak_grf_bw: float  # first peak of the stance vertical GRF
     push_off_peak_grf_bw: float  # last peak
     vertical_grf_peaks: int  # local maxima above 0.5 BW during stance
-    peak_stance_knee_flexion_deg: float  # max knee flexion while the foot is on the ground
+    peak_stance_knee_flexion_deg: float  # max knee flexion in the first half of stance (weight acceptance, mid-stance)
+    peak_knee_flexion_whole_stance_deg: float  # the same over all of stance, pre-swing flexion included
     peak_vasti_activation: float
     half_cycle_duration_s: float
     speed_m_s: float
@@ -58,6 +59,9 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
     fy_run = fy[run]
     peaks = _peaks(np.concatenate([[0.0], fy_run, [0.0]]), 0.5)
     knee_stance = np.degrees(full.column("knee_r")[:-1])[run]
+    # the paper's "knee flexion in stance" is the weight-acceptance flexion; the knee flexes
+    # again before toe-off (about 40 deg in Winter's data), which is not what it compares
+    knee_early = knee_stance[: max(1, knee_stance.size // 2)]
     vasti = [n for n in full.state_names if n.startswith("a_vasti")]
     a_vasti = max(float(np.max(full.column(n))) for n in vasti)
     duration = sol.duration
@@ -68,7 +72,8 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
         impact_peak_grf_bw=float(fy_run[peaks[0] - 1]) if peaks else float("nan"),
         push_off_peak_grf_bw=float(fy_run[peaks[-1] - 1]) if peaks else float("nan"),
         vertical_grf_peaks=len(peaks),
-        peak_stance_knee_flexion_deg=float(np.max(-knee_stance)) if knee_stance.size else float("nan"),
+        peak_stance_knee_flexion_deg=float(np.max(-knee_early)) if knee_stance.size else float("nan"),
+        peak_knee_flexion_whole_stance_deg=float(np.max(-knee_stance)) if knee_stance.size else float("nan"),
         peak_vasti_activation=a_vasti,
         half_cycle_duration_s=duration,
         speed_m_s=advance / duration,

@@ -28,6 +28,9 @@ KNEE_FLEXION_THRESHOLD_DEG = 20.0
 
 
 def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
+    from ..model import Model
+
+    model = Model()
     rows = []
     for task in plan(config):
         path = task_folder(folder, task.id) / META_FILE
@@ -40,7 +43,7 @@ def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
             p, weighting = cost.exponent, cost.weighting
         else:
             p, weighting = None, None
-        m = meta.get("metrics", {}) or {}
+        m = _metrics(model, folder, task.id, meta)
         rows.append({
             "task": task.id,
             "cost": task.cost or "tracking",
@@ -63,6 +66,18 @@ def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
         })
     choose_kept(rows)
     return rows
+
+
+def _metrics(model, folder: Path, task_id: str, meta: dict) -> dict:
+    """Gait metrics recomputed from the saved trajectory (so a report rebuilt with a newer
+    optigait uses its definitions); the solve-time metrics when there is no trajectory."""
+    from ..analysis.metrics import gait_metrics
+    from ..results import SolutionError, load_solution
+
+    try:
+        return gait_metrics(model, load_solution(task_folder(folder, task_id), model)).as_dict()
+    except (SolutionError, ValueError, IndexError):
+        return meta.get("metrics", {}) or {}
 
 
 def choose_kept(rows: list[dict]) -> None:
