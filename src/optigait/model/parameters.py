@@ -298,17 +298,9 @@ def _units(tab: dict, name: str) -> dict:
 
 
 def _flat_table(tab: dict, dims: dict[str, str], name: str, extra: tuple[str, ...] = ()) -> dict:
-    units = _units(tab, name)
-    allowed = set(dims) | {"units", "source"} | set(extra)
-    for key in tab:
-        if key not in allowed:
-            raise ParameterError(f"field '{name}.{key}': unknown field (allowed: {', '.join(dims)})")
-    out = {}
-    for key, dim in dims.items():
-        if key not in tab:
-            raise ParameterError(f"field '{name}.{key}': missing")
-        out[key] = _convert(_number(tab[key], f"{name}.{key}"), units, key, dim, name)
-    return out
+    """A table whose fields are the quantities themselves, next to its ``units``."""
+    row = {k: v for k, v in tab.items() if k not in ("units", "source", *extra)}
+    return _read_row(row, dims, _units(tab, name), name)
 
 
 def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
