@@ -4,6 +4,7 @@ option and what is allowed, and exit status 2; nothing is written before the inp
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -340,6 +341,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # before CasADi loads IPOPT: one BLAS thread inside MUMPS is faster on small machines and
+    # makes results reproducible (the thread count changes rounding, and with it the IPOPT path)
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

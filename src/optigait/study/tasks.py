@@ -72,7 +72,6 @@ def finished(study: Path, task: Task, digest: str) -> dict | None:
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
     from ..analysis.metrics import gait_metrics
     from ..pipeline import guess_from_solution, solve_gait, track
     from .config import config_from_dict

@@ -2,8 +2,6 @@
 prediction (J4, 1.1 m/s) at the paper's 50 nodes. The GRF-shape and tracking checks need the
 real mesh; everything else reuses these two folders."""
 
-import os
-
 import pytest
 
 from optigait.model import Model
@@ -18,7 +16,6 @@ def model():
 
 @pytest.fixture(scope="session")
 def solved(tmp_path_factory, model):
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
     root = tmp_path_factory.mktemp("solves")
     settings = Settings(nodes=50)
     tracking = track(model, settings, progress=None)
