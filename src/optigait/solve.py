@@ -110,6 +110,15 @@ class _Progress(ca.Callback):
         return [0]
 
 
+def objective_scale(transcription: Transcription, w0: np.ndarray) -> float:
+    """1 / objective at the initial guess. IPOPT's tolerance is absolute: for a cost of
+    order 1e-6 (Eq. 9 with p = 10) an unscaled solve stops where the objective could still
+    fall a hundredfold; scaled to 1 at the guess, the tolerance is a relative one."""
+    f = ca.Function("objective", [transcription.nlp["x"], transcription.nlp["p"]], [transcription.nlp["f"]])
+    f0 = abs(float(f(w0, transcription.parameters)))
+    return 1.0 / f0 if np.isfinite(f0) and f0 > 1e-300 else 1.0
+
+
 class _stop_on_interrupt:
     """While IPOPT runs, Ctrl-C sets a flag that the iteration callback turns into a clean
     stop (a KeyboardInterrupt raised inside IPOPT's callback would be swallowed by IPOPT).
@@ -144,11 +153,13 @@ def solve(
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     t0 = time.perf_counter()
+    w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
+    if "obj_scaling_factor" not in opts:
+        opts["obj_scaling_factor"] = objective_scale(transcription, w0)
     callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
     solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
     build = time.perf_counter() - t0
-    w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
     t1 = time.perf_counter()
     with _stop_on_interrupt(callback):
         sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)

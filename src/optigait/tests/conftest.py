@@ -1,5 +1,5 @@
 """Full-size solves shared by the tests of this folder: the tracking problem and one
-prediction (J4, 1.1 m/s) at the paper's 50 nodes. The GRF-shape and tracking checks need the
+prediction (J2, 1.1 m/s, the paper's first) at the paper's 50 nodes. The GRF-shape and tracking checks need the
 real mesh; everything else reuses these two folders."""
 
 import pytest
@@ -20,6 +20,6 @@ def solved(tmp_path_factory, model):
     settings = Settings(nodes=50)
     tracking = track(model, settings, progress=None)
     tracking.save(root / "track")
-    pred = solve_gait(model, [family_cost("J4")], settings, guess_from_solution(tracking, settings), progress=None)
-    pred.save(root / "J4")
-    return {"root": root, "track": root / "track", "J4": root / "J4"}
+    pred = solve_gait(model, [family_cost("J2")], settings, guess_from_solution(tracking, settings), progress=None)
+    pred.save(root / "J2")
+    return {"root": root, "track": root / "track", "J2": root / "J2"}

@@ -81,7 +81,7 @@ def test_ctrl_c_leaves_no_half_written_result(tmp_path, solved):
 
 def test_predict_json_export_plot_animate_verify(tmp_path, solved):
     out = tmp_path / "J3"
-    r = run("predict", "--cost", "J3", "--guess", str(solved["J4"]), "--out", str(out), "--json", "--quiet")
+    r = run("predict", "--cost", "J3", "--guess", str(solved["J2"]), "--out", str(out), "--json", "--quiet")
     assert r.returncode == 0, r.stderr
     meta = json.loads(r.stdout)
     assert meta["converged"] is True and meta["problem"]["costs"][0]["name"] == "J3"
@@ -109,7 +109,7 @@ def test_predict_json_export_plot_animate_verify(tmp_path, solved):
 
 def test_non_converged_solve_is_marked_everywhere(tmp_path, solved):
     out = tmp_path / "short"
-    r = run("predict", "--cost", "J2", "--guess", str(solved["J4"]), "--out", str(out), "--quiet", "--json",
+    r = run("predict", "--cost", "J2", "--guess", str(solved["J2"]), "--out", str(out), "--quiet", "--json",
             "--tol", "1e-12", "--max-iter", "3")
     assert r.returncode == 1
     meta = json.loads(r.stdout)
