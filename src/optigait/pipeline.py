@@ -152,7 +152,8 @@ def cache_dir() -> Path:
 
 def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
     """The tracking solution for this model, mesh and scheme, computed once and cached."""
-    folder = cache_dir() / f"tracking-{model.params.digest()}-{settings.scheme}-{settings.nodes}"
+    # the package version is part of the key: a solver change makes another tracking solution
+    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}"
     try:
         sol = load_solution(folder, model)
         if sol.converged:
