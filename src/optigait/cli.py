@@ -109,8 +109,6 @@ def _out_folder(path: str) -> Path:
 
 
 def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
-    import json
-
     from .analysis.metrics import gait_metrics
     from .plots.gait import save_solution_figures
     from .results.solution import META_FILE

@@ -315,34 +315,12 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
     except ValueError as exc:
         raise ParameterError(f"field 'environment.gravity.unit': {exc}") from None
 
-    seg_tab = _table(doc, "segments", origin)
-    seg_units = _units(seg_tab, "segments")
-    segments = {}
-    for name in SEGMENT_NAMES:
-        if name not in seg_tab:
-            raise ParameterError(f"field 'segments.{name}': missing segment")
-        segments[name] = Segment(**_read_row(seg_tab[name], _SEGMENT_DIMS, seg_units, f"segments.{name}"))
-    _no_unknown(seg_tab, SEGMENT_NAMES, "segments", "segment")
-
-    joint_tab = _table(doc, "joints", origin)
-    joint_units = _units(joint_tab, "joints")
-    joints = {}
-    for name in JOINT_NAMES:
-        if name not in joint_tab:
-            raise ParameterError(f"field 'joints.{name}': missing joint")
-        joints[name] = JointPassive(**_read_row(joint_tab[name], _JOINT_DIMS, joint_units, f"joints.{name}"))
-    _no_unknown(joint_tab, JOINT_NAMES, "joints", "joint")
+    segments = {k: Segment(**v) for k, v in _records(doc, "segments", SEGMENT_NAMES, _SEGMENT_DIMS, "segment", origin).items()}
+    joints = {k: JointPassive(**v) for k, v in _records(doc, "joints", JOINT_NAMES, _JOINT_DIMS, "joint", origin).items()}
 
     mm = MuscleModel(**_flat_table(_table(doc, "muscle_model", origin), _MUSCLE_MODEL_DIMS, "muscle_model"))
 
-    mus_tab = _table(doc, "muscles", origin)
-    mus_units = _units(mus_tab, "muscles")
-    _no_unknown(mus_tab, MUSCLE_GROUPS, "muscles", "muscle")
-    groups = {}
-    for name in MUSCLE_GROUPS:
-        if name not in mus_tab:
-            raise ParameterError(f"field 'muscles.{name}': missing muscle")
-        groups[name] = _read_row(mus_tab[name], _MUSCLE_DIMS, mus_units, f"muscles.{name}")
+    groups = _records(doc, "muscles", MUSCLE_GROUPS, _MUSCLE_DIMS, "muscle", origin)
     muscles = tuple(
         Muscle(name=f"{g}_{side}", **groups[g]) for side in SIDES for g in MUSCLE_GROUPS
     )
@@ -366,6 +344,19 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
     )
     validate(params)
     return params
+
+
+def _records(doc: dict, key: str, names: tuple[str, ...], dims: dict[str, str], what: str, origin: str) -> dict[str, dict]:
+    """A table of named records (segments, joints, muscles) sharing one ``units`` table."""
+    tab = _table(doc, key, origin)
+    units = _units(tab, key)
+    _no_unknown(tab, names, key, what)
+    out = {}
+    for name in names:
+        if name not in tab:
+            raise ParameterError(f"field '{key}.{name}': missing {what}")
+        out[name] = _read_row(tab[name], dims, units, f"{key}.{name}")
+    return out
 
 
 def _no_unknown(tab: dict, known: tuple[str, ...], name: str, what: str) -> None:
