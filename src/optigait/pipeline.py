@@ -16,12 +16,12 @@ import scipy
 
 from . import __version__
 from .model import Model
-from .problem.costs import CostTerm, SharedEffort, shareable, tracking_cost
+from .problem.costs import CostTerm, tracking_cost
 from .problem.gait import GaitProblem
 from .problem.guess import resample, winter_guess
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
-from .solve import SolverCache, SolveResult, solve
+from .solve import SolveResult, solve
 from .transcription import SCHEMES, Trajectory
 
 DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
@@ -88,18 +88,10 @@ def solve_gait(
     label: str = "",
     guess_description: str = "",
     kind: str = "predict",
-    cache: SolverCache | None = None,
 ) -> Solution:
-    """With ``cache``, single Eq. 9 costs with p in 1, 2, 3, 10 share one built solver per
-    model, mesh, scheme, speed and duration bounds (the study solves 15 of them)."""
-    bounds = duration_bounds or settings.duration_bounds
-    key = None
-    if cache is not None and len(costs) == 1 and shareable(costs[0]):
-        costs = [SharedEffort(costs[0], model)]
-        key = ("family-effort", model.params.digest(), settings.nodes, settings.scheme, settings.speed, tuple(bounds))
-    problem = GaitProblem(model, costs, speed=settings.speed, duration=bounds)
+    problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
     transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
-    result = solve(transcription, guess, ipopt=settings.ipopt(), progress=progress, label=label, cache=cache, cache_key=key)
+    result = solve(transcription, guess, ipopt=settings.ipopt(), progress=progress, label=label)
     return to_solution(model, problem, settings, result, guess_description, kind)
 
 
@@ -126,8 +118,6 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "problem": problem.describe(),
         "guess": guess_description,
         "ipopt_options": result.ipopt_options,
-        "objective_scale": result.objective_scale,
-        "reused_solver": result.reused_solver,
         "model": {"name": model.params.name, "digest": model.params.digest(), "parameters": model.params.to_dict()},
         "versions": versions(),
         "units": {"time": "s", "trunk_x": "m", "trunk_y": "m", "angles": "rad", "lce": "Lceopt", "a": "1", "u": "1", "grf": "N"},

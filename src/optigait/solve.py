@@ -48,8 +48,6 @@ class SolveResult:
     build_time_s: float
     max_defect: float
     ipopt_options: dict = field(default_factory=dict)
-    objective_scale: float = 1.0  # the objective IPOPT saw was this times ``objective``
-    reused_solver: bool = False
 
     def require_converged(self) -> "SolveResult":
         if not self.converged:
@@ -70,13 +68,6 @@ class _Progress(ca.Callback):
         self.interrupted = False
         self.t0 = None
         self.construct("progress", {"enable_fd": False})
-
-    def reset(self, lbg, ubg, stream: TextIO | None, label: str) -> None:
-        self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
-        self.stream, self.label = stream, label
-        self.iteration = 0
-        self.interrupted = False
-        self.t0 = None
 
     def get_n_in(self):
         return ca.nlpsol_n_out()
@@ -123,29 +114,9 @@ def objective_scale(transcription: Transcription, w0: np.ndarray) -> float:
     """1 / objective at the initial guess. IPOPT's tolerance is absolute: for a cost of
     order 1e-6 (Eq. 9 with p = 10) an unscaled solve stops where the objective could still
     fall a hundredfold; scaled to 1 at the guess, the tolerance is a relative one."""
-    f0 = abs(transcription.objective(w0))
+    f = ca.Function("objective", [transcription.nlp["x"], transcription.nlp["p"]], [transcription.nlp["f"]])
+    f0 = abs(float(f(w0, transcription.parameters)))
     return 1.0 / f0 if np.isfinite(f0) and f0 > 1e-300 else 1.0
-
-
-class SolverCache:
-    """Built IPOPT solvers by a structural key (mesh, scheme, bounds, cost structure): building
-    one (expansion and Hessian by AD) takes seconds, and a study solves the same structure
-    many times with other numbers. Holds at most ``size`` solvers."""
-
-    def __init__(self, size: int = 2):
-        self.size = size
-        self._items: dict = {}
-
-    def get(self, key):
-        item = self._items.pop(key, None)
-        if item is not None:
-            self._items[key] = item  # most recently used last
-        return item
-
-    def put(self, key, item) -> None:
-        self._items[key] = item
-        while len(self._items) > self.size:
-            self._items.pop(next(iter(self._items)))
 
 
 class _stop_on_interrupt:
@@ -177,31 +148,21 @@ def solve(
     ipopt: dict | None = None,
     progress: TextIO | None = sys.stderr,
     label: str = "",
-    cache: SolverCache | None = None,
-    cache_key=None,
 ) -> SolveResult:
-    """Solve from ``guess``. ``progress=None`` keeps quiet. With ``cache`` and ``cache_key``
-    a solver built earlier for the same structure (same key) is reused."""
+    """Solve from ``guess``. ``progress=None`` keeps quiet."""
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     t0 = time.perf_counter()
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
-    scale = objective_scale(transcription, w0)
-    key = (cache_key, tuple(sorted((k, str(v)) for k, v in opts.items())))
-    item = cache.get(key) if cache is not None and cache_key is not None else None
-    if item is None:
-        callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
-        solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
-        solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
-        if cache is not None and cache_key is not None:
-            cache.put(key, (solver, callback))
-    else:
-        solver, callback = item
-        callback.reset(transcription.lbg, transcription.ubg, progress, label)
+    if "obj_scaling_factor" not in opts:
+        opts["obj_scaling_factor"] = objective_scale(transcription, w0)
+    callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
+    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
+    solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
     build = time.perf_counter() - t0
     t1 = time.perf_counter()
     with _stop_on_interrupt(callback):
-        sol = solver(x0=w0, p=transcription.nlp_parameters(scale), lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
+        sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
     solve_time = time.perf_counter() - t1
     if progress is not None:
         progress.write("\n")
@@ -216,12 +177,10 @@ def solve(
         status=status,
         converged=bool(stats.get("success", False)) and status in SUCCESS,
         iterations=int(stats.get("iter_count", -1)),
-        objective=transcription.objective(w),
+        objective=float(sol["f"]),
         cost_terms=transcription.cost_terms(w),
         solve_time_s=solve_time,
         build_time_s=build,
         max_defect=transcription.max_defect(w),
         ipopt_options=opts,
-        objective_scale=scale,
-        reused_solver=item is not None,
     )

@@ -88,54 +88,6 @@ class Effort(CostTerm):
         return {"name": self.name, "weight": self.weight, "type": "effort", "p": self.exponent, "weighting": self.weighting}
 
 
-# the exponents of Table 1; SharedEffort covers any of them with any muscle weights
-FAMILY_EXPONENTS = (1, 2, 3, 10)
-
-
-@dataclass
-class SharedEffort(CostTerm):
-    """Eq. 9 with the exponent and the muscle weights as numeric parameters rather than in
-    the expression: every cost of the family then has one NLP structure, so one built solver
-    serves them all. Stage: sum_k c_k * sum_i w_i a_i^p_k with c one-hot on the exponent and
-    w = weights / sum(weights)."""
-
-    effort: Effort
-    model: Model
-
-    def __post_init__(self):
-        if self.effort.exponent not in FAMILY_EXPONENTS:
-            raise CostError(f"p: a shared effort needs p in {FAMILY_EXPONENTS}, got {self.effort.exponent!r}")
-        w = self.effort.muscle_weights(self.model)
-        self._column = np.concatenate([[float(self.effort.exponent == e) for e in FAMILY_EXPONENTS], w / np.sum(w)])
-
-    @property
-    def name(self) -> str:
-        return self.effort.name
-
-    @property
-    def weight(self) -> float:
-        return self.effort.weight
-
-    @property
-    def n_parameters(self) -> int:
-        return self._column.size
-
-    def parameters(self, tau: np.ndarray) -> np.ndarray:
-        return np.tile(self._column[:, None], (1, len(tau)))
-
-    def stage(self, model: Model, x, u, p):
-        a = x[model.slices()["a"]]
-        k = len(FAMILY_EXPONENTS)
-        return sum(p[i] * ca.dot(p[k:], a**e) for i, e in enumerate(FAMILY_EXPONENTS))
-
-    def describe(self) -> dict:
-        return self.effort.describe()
-
-
-def shareable(cost: CostTerm) -> bool:
-    return isinstance(cost, Effort) and cost.exponent in FAMILY_EXPONENTS
-
-
 def family_cost(name: str) -> Effort:
     """J1..J8 of the paper."""
     if name not in COST_FAMILY:

@@ -69,18 +69,6 @@ def finished(study: Path, task: Task, digest: str) -> dict | None:
     return meta if meta.get("task", {}).get("digest") == digest else None
 
 
-_SOLVERS = None  # one SolverCache per worker process, made on first use
-
-
-def _solver_cache():
-    global _SOLVERS
-    if _SOLVERS is None:
-        from ..solve import SolverCache
-
-        _SOLVERS = SolverCache(size=2)
-    return _SOLVERS
-
-
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
@@ -111,7 +99,6 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
                 guess_from_solution(guess, settings),
                 progress=None,
                 guess_description=f"study task {task.guess}",
-                cache=_solver_cache(),
             )
             sol.meta["guess_converged"] = guess.converged
         try:

@@ -132,11 +132,8 @@ class Transcription(ABC):
         g_boundary = o.boundary(x[:, 0], x[:, -1], duration)
         self._n_defects = n * o.nx
         g = ca.vertcat(ca.vec(defects), g_boundary)
-        # the objective's scale is a parameter, not an IPOPT option, so that one built solver
-        # can serve problems whose objectives differ in magnitude
-        scale = ca.MX.sym("objective_scale")
-        self.nlp = {"x": w, "p": ca.vertcat(ca.vec(self._params), scale), "f": scale * ca.sum1(cost_terms), "g": g}
-        self.cost_terms_function = ca.Function("cost_terms", [w, ca.vec(self._params)], [cost_terms])
+        self.nlp = {"x": w, "p": ca.vec(self._params), "f": ca.sum1(cost_terms), "g": g}
+        self.cost_terms_function = ca.Function("cost_terms", [w, self.nlp["p"]], [cost_terms])
         self.defects_function = ca.Function("defects", [w], [ca.vec(defects)])
         self.parameters = p.ravel(order="F")
         self.lbg = np.concatenate([np.zeros(self._n_defects), o.boundary_lb])
@@ -155,13 +152,6 @@ class Transcription(ABC):
         lo = self.pack(Trajectory(xl, np.tile(o.u_lb, (n, 1)), o.duration_lb))
         hi = self.pack(Trajectory(xu, np.tile(o.u_ub, (n, 1)), o.duration_ub))
         return lo, hi
-
-    def objective(self, w) -> float:
-        """The unscaled objective: the sum of the cost terms."""
-        return float(np.sum(np.asarray(self.cost_terms_function(w, self.parameters))))
-
-    def nlp_parameters(self, objective_scale: float) -> np.ndarray:
-        return np.concatenate([self.parameters, [objective_scale]])
 
     def cost_terms(self, w) -> dict[str, float]:
         vals = np.asarray(self.cost_terms_function(w, self.parameters)).ravel()
