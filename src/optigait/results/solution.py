@@ -69,23 +69,17 @@ class Solution:
     def full_cycle(self, model: Model) -> "Solution":
         """The whole gait cycle (2N + 1 nodes) from the half cycle by bilateral symmetry:
         the second half is the mirror image of the first, advanced by speed * T."""
-        n = self.nodes
         adv = np.zeros(len(self.state_names))
         adv[0] = self.states[-1, 0] - self.states[0, 0]
-        x2 = self.states[1:] @ model.state_mirror.T + adv
-        u2 = self.controls[1:] @ model.control_mirror.T
-        g2 = self.grf[1:][:, [2, 3, 0, 1]]
-        t2 = self.time[1:] + self.duration
-        meta = dict(self.meta, full_cycle=True)
         return Solution(
-            np.concatenate([self.time, t2]),
-            np.vstack([self.states, x2]),
-            np.vstack([self.controls, u2]),
-            np.vstack([self.grf, g2]),
+            np.concatenate([self.time, self.time[1:] + self.duration]),
+            np.vstack([self.states, self.states[1:] @ model.state_mirror.T + adv]),
+            np.vstack([self.controls, self.controls[1:] @ model.control_mirror.T]),
+            np.vstack([self.grf, self.grf[1:][:, [2, 3, 0, 1]]]),
             self.state_names,
             self.control_names,
-            meta,
-        ) if n > 0 else self
+            dict(self.meta, full_cycle=True),
+        )
 
     # ------------------------------------------------------------------ files
     def columns(self) -> list[str]:
