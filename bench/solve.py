@@ -67,8 +67,6 @@ def main() -> None:
 
 
 def _solve(model, cost, settings, tracking, extra):
-    import dataclasses
-
     from optigait import solve as solve_module
 
     saved = dict(solve_module.DEFAULT_IPOPT)

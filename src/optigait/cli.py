@@ -208,14 +208,13 @@ def cmd_verify(args: argparse.Namespace) -> int:
     import json
 
     from .analysis.verify import verify
+    from .atomic import write_text
 
     model = _load_model(args.params)
     sol = _load_result(args.dir, model)
     v = verify(model, sol)
     summary = v.summary()
-    tmp = Path(args.dir) / ".verification.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=2) + "\n")
-    tmp.replace(Path(args.dir) / "verification.json")
+    write_text(Path(args.dir) / "verification.json", json.dumps(summary, indent=2) + "\n")
     print(
         f"forward simulation ({v.integrator}, {v.steps} steps): open-loop RMS joint-angle difference "
         f"{v.rms_joint_angle_deg:.2f} deg (max {v.max_joint_angle_deg:.2f} deg); one-step error max "

@@ -3,6 +3,7 @@ turn the numbers back into a self-describing Solution. Used by the CLI and the s
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import platform
 import sys
@@ -17,7 +18,7 @@ import scipy
 from . import __version__
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
-from .problem.gait import GaitProblem
+from .problem.gait import MAX_SPEED, GaitProblem
 from .problem.guess import resample, winter_guess
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
@@ -46,8 +47,8 @@ class Settings:
             raise SettingsError(f"--scheme: unknown scheme {self.scheme!r} (allowed: {', '.join(SCHEMES)})")
         if isinstance(self.nodes, bool) or not isinstance(self.nodes, int) or self.nodes < MIN_NODES:
             raise SettingsError(f"--nodes: must be a whole number >= {MIN_NODES}, got {self.nodes!r}")
-        if not (isinstance(self.speed, (int, float)) and 0.0 < self.speed <= 5.0):
-            raise SettingsError(f"--speed: must be in (0, 5] m/s, got {self.speed!r}")
+        if not (isinstance(self.speed, (int, float)) and 0.0 < self.speed <= MAX_SPEED):
+            raise SettingsError(f"--speed: must be in (0, {MAX_SPEED:g}] m/s, got {self.speed!r}")
         if not (0 < self.tolerance < 1):
             raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
         if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) or self.max_iterations < 1:
@@ -126,23 +127,22 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
 
 
 # ---------------------------------------------------------------------- tracking
-def tracking_settings(settings: Settings, speed: float | None) -> tuple[Settings, tuple[float, float]]:
+def tracking_settings(settings: Settings, speed: float | None) -> Settings:
     """Tracking runs at Winter's speed and cycle time unless the user gives a speed, in
     which case the duration is free."""
     w = winter_data()
     if speed is None or abs(speed - w.speed) < 1e-12:
         half = w.cycle_duration / 2.0
-        return Settings(w.speed, settings.nodes, settings.scheme, (half, half), settings.tolerance, settings.max_iterations), (half, half)
-    s = Settings(speed, settings.nodes, settings.scheme, settings.duration_bounds, settings.tolerance, settings.max_iterations)
-    return s, settings.duration_bounds
+        return dataclasses.replace(settings, speed=w.speed, duration_bounds=(half, half))
+    return dataclasses.replace(settings, speed=speed)
 
 
 def track(model: Model, settings: Settings, speed: float | None = None, progress: TextIO | None = sys.stderr) -> Solution:
-    s, bounds = tracking_settings(settings, speed)
-    w = winter_data()
-    duration = min(max(w.cycle_duration / 2.0, bounds[0]), bounds[1])
+    s = tracking_settings(settings, speed)
+    lo, hi = s.duration_bounds
+    duration = min(max(winter_data().cycle_duration / 2.0, lo), hi)
     guess = winter_guess(model, s.nodes, s.speed, duration)
-    return solve_gait(model, tracking_cost(), s, guess, bounds, progress, "track ", "Winter mean kinematics", kind="track")
+    return solve_gait(model, tracking_cost(), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
 
 
 def cache_dir() -> Path:

@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.figure import Figure
 
+from ..atomic import atomic_file
 from ..model import Model
 from ..results import Solution
 from .stick import draw_pose
@@ -37,7 +38,6 @@ def animate(model: Model, sol: Solution, path: str | Path, cycles: int = 2, fps:
         ax.set_title(f"t = {i / fps:.2f} s")
 
     anim = FuncAnimation(fig, frame, frames=frames)
-    tmp = path.with_name(f".{path.name}.tmp.gif")
-    anim.save(tmp, writer=PillowWriter(fps=fps))
-    tmp.replace(path)
+    with atomic_file(path, suffix=".gif") as tmp:
+        anim.save(tmp, writer=PillowWriter(fps=fps))
     return path

@@ -12,19 +12,18 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_file
 from ..model import Model
 from .solution import Solution
 
 
 def _write_mot(path: Path, name: str, columns: list[str], data: np.ndarray, in_degrees: bool) -> Path:
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w") as fh:
+    with atomic_file(path) as tmp, open(tmp, "w") as fh:
         fh.write(f"{name}\nversion=1\nnRows={data.shape[0]}\nnColumns={data.shape[1]}\n")
         fh.write(f"inDegrees={'yes' if in_degrees else 'no'}\nendheader\n")
         fh.write("\t".join(columns) + "\n")
         for row in data:
             fh.write("\t".join(f"{v:.10g}" for v in row) + "\n")
-    tmp.replace(path)
     return path
 
 

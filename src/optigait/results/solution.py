@@ -14,14 +14,12 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_folder
 from ..model import Model
 
 TRAJECTORY_FILE = "trajectory.csv"
@@ -91,10 +89,7 @@ class Solution:
     def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None) -> Path:
         """Write atomically: build in a temporary sibling folder, then rename over ``folder``.
         ``extra_files`` maps a file name to a function writing it given its path."""
-        folder = Path(folder)
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-        try:
+        with atomic_folder(folder) as tmp:
             with open(tmp / TRAJECTORY_FILE, "w", newline="") as fh:
                 w = csv.writer(fh)
                 w.writerow(self.columns())
@@ -104,17 +99,7 @@ class Solution:
             (tmp / META_FILE).write_text(json.dumps(_jsonable(meta), indent=2, sort_keys=True) + "\n")
             for name, writer in (extra_files or {}).items():
                 writer(tmp / name)
-            if folder.exists():
-                old = folder.with_name(f".{folder.name}.old-{os.getpid()}")
-                os.replace(folder, old)
-                os.replace(tmp, folder)
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                os.replace(tmp, folder)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
-        return folder
+        return Path(folder)
 
 
 def _jsonable(obj):

@@ -5,14 +5,14 @@ from __future__ import annotations
 import base64
 import html
 import io
-import os
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..atomic import atomic_file, write_text
 from ..model import Model
-from ..plots.gait import activation_figure, angles_grf_figure, stick_figure
+from ..plots.gait import angles_grf_figure, stick_figure
 from ..results import SolutionError, load_solution
 from .config import StudyConfig
 from .summary import (
@@ -90,9 +90,8 @@ def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Figure]:
     out.mkdir(exist_ok=True)
     for name, fig in figs.items():
         for ext in ("png", "svg"):
-            tmp = out / f".{name}.tmp.{ext}"
-            fig.savefig(tmp, dpi=90)
-            os.replace(tmp, out / f"{name}.{ext}")
+            with atomic_file(out / f"{name}.{ext}", suffix=f".{ext}") as tmp:
+                fig.savefig(tmp, dpi=90)
     return figs
 
 
@@ -216,8 +215,4 @@ def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | N
     for name, fig in figs.items():
         parts.append(f"<h2>{html.escape(name)}</h2>{_img(fig)}")
     parts.append("</body></html>")
-    path = folder / "report.html"
-    tmp = folder / ".report.html.tmp"
-    tmp.write_text("\n".join(parts))
-    os.replace(tmp, path)
-    return path
+    return write_text(folder / "report.html", "\n".join(parts))

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
+from ..atomic import write_text
 from ..model import Model
 from .config import StudyConfig
 from .tasks import plan, run_task
@@ -37,9 +38,7 @@ def prepare_folder(folder: Path, config: StudyConfig) -> None:
     if folder.exists() and any(folder.iterdir()):
         raise StudyError(f"study folder '{folder}' exists and is not a study folder; use an empty or new folder")
     folder.mkdir(parents=True, exist_ok=True)
-    tmp = folder / f".{STUDY_FILE}.tmp"
-    tmp.write_text(json.dumps(record, indent=2) + "\n")
-    os.replace(tmp, marker)
+    write_text(marker, json.dumps(record, indent=2) + "\n")
 
 
 def _client(scheduler: str | None, workers: int | None):

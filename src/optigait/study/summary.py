@@ -5,11 +5,11 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_file
 from ..problem.costs import COST_FAMILY
 from ..results.solution import META_FILE
 from .config import StudyConfig
@@ -102,13 +102,11 @@ def kept(rows: list[dict]) -> dict[str, dict]:
 
 def write_summary(folder: Path, rows: list[dict]) -> Path:
     path = Path(folder) / "summary.csv"
-    tmp = path.with_name(".summary.csv.tmp")
-    with open(tmp, "w", newline="") as fh:
+    with atomic_file(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=COLUMNS)
         w.writeheader()
         for r in rows:
             w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
-    os.replace(tmp, path)
     return path
 
 
@@ -144,11 +142,9 @@ def write_tables(folder: Path, rows: list[dict]) -> None:
         ("table2.csv", t2, ("cost", "p", "weighting", "knee_flexion_deg", "vasti_activation")),
     ):
         path = Path(folder) / name
-        tmp = path.with_name(f".{name}.tmp")
-        with open(tmp, "w", newline="") as fh:
+        with atomic_file(path) as tmp, open(tmp, "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=cols)
             w.writeheader()
             w.writerows(data)
             if name == "table2.csv":
                 fh.write(f"# Pearson correlation of knee flexion and Vasti activation: {'' if r is None else f'{r:.4f}'}\n")
-        os.replace(tmp, path)

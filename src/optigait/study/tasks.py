@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import traceback
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..atomic import atomic_folder
 from ..model import Model
 from ..results import SolutionError, load_solution
 from ..results.solution import META_FILE
@@ -122,12 +122,5 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
 
 
 def _write_failure(folder: Path, meta: dict) -> None:
-    import shutil
-    import tempfile
-
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-    (tmp / META_FILE).write_text(json.dumps(meta, indent=2) + "\n")
-    if folder.exists():
-        shutil.rmtree(folder)
-    os.replace(tmp, folder)
+    with atomic_folder(folder) as tmp:
+        (tmp / META_FILE).write_text(json.dumps(meta, indent=2) + "\n")

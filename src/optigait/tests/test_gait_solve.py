@@ -50,7 +50,7 @@ def test_prediction_walks_like_a_human(model, solved):
 
 
 @pytest.mark.xfail(strict=True, reason="known discrepancy, see README 'Compared with the paper': the converged "
-                   "predictions land with a 2.0-2.5 BW impact transient at ~6 % of the cycle")
+                   "predictions land with a 2.0-2.6 BW impact transient at ~6 % of the cycle")
 def test_prediction_impact_peak_is_one_to_one_point_four_body_weights(model, solved):
     g = gait_metrics(model, load_solution(solved["J2"], model))
     assert 1.0 <= g.impact_peak_grf_bw <= 1.4

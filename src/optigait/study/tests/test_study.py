@@ -1,7 +1,6 @@
 """The study through the real Dask path, on a coarse mesh with two costs."""
 
 import csv
-import json
 import os
 import signal
 import socket
