@@ -67,15 +67,7 @@ def main() -> None:
 
 
 def _solve(model, cost, settings, tracking, extra):
-    from optigait import solve as solve_module
-
-    saved = dict(solve_module.DEFAULT_IPOPT)
-    solve_module.DEFAULT_IPOPT.update(extra)
-    try:
-        return solve_gait(model, [family_cost(cost)], settings, guess_from_solution(tracking, settings), progress=None)
-    finally:
-        solve_module.DEFAULT_IPOPT.clear()
-        solve_module.DEFAULT_IPOPT.update(saved)
+    return solve_gait(model, [family_cost(cost)], settings, guess_from_solution(tracking, settings), progress=None, ipopt=extra)
 
 
 if __name__ == "__main__":

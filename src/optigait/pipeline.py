@@ -89,10 +89,12 @@ def solve_gait(
     label: str = "",
     guess_description: str = "",
     kind: str = "predict",
+    ipopt: dict | None = None,
 ) -> Solution:
+    """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
     problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
     transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
-    result = solve(transcription, guess, ipopt=settings.ipopt(), progress=progress, label=label)
+    result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
     return to_solution(model, problem, settings, result, guess_description, kind)
 
 
