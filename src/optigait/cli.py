@@ -10,19 +10,37 @@ import time
 from pathlib import Path
 
 from . import __version__
+from .problem.costs import TRACKING_EFFORT_WEIGHT
 
 
 class UsageError(Exception):
     """Bad user input; the message is shown as one line."""
 
 
-def _load_model(params_path: str | None):
-    from .model import Model, ParameterError, load_parameters
+def _variant(args: argparse.Namespace):
+    from .model import ParameterError
+    from .model.variants import command_line_variant
 
     try:
-        return Model(load_parameters(params_path))
+        return command_line_variant(args.variant, args.set)
+    except ParameterError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _load_model(args: argparse.Namespace):
+    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied."""
+    from .model import Model, ParameterError, load_parameters
+
+    variant = _variant(args)
+    try:
+        base = load_parameters(args.params)
     except ParameterError as exc:
         raise UsageError(f"--params: {exc}") from None
+    try:
+        model = Model(variant.apply(base))
+    except ParameterError as exc:
+        raise UsageError(str(exc)) from None
+    return model
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -35,7 +53,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     print(model.summary())
     t0 = time.perf_counter()
     st = standing_posture(model)
@@ -70,7 +88,10 @@ def _settings(args: argparse.Namespace):
     from .pipeline import Settings, SettingsError
 
     try:
-        return Settings(speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol, max_iterations=args.max_iter)
+        return Settings(
+            speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol, max_iterations=args.max_iter,
+            tracking_effort_weight=args.tracking_effort_weight,
+        )
     except SettingsError as exc:
         raise UsageError(str(exc)) from None
 
@@ -92,13 +113,13 @@ def _costs(args: argparse.Namespace):
         raise UsageError(msg if msg.startswith("--") else f"--{msg}") from None
 
 
-def _load_result(folder: str, model):
+def _load_result(folder: str, model, same_parameters: bool = True, option: str = ""):
     from .results import SolutionError, load_solution
 
     try:
-        return load_solution(folder, model)
+        return load_solution(folder, model, same_parameters=same_parameters)
     except SolutionError as exc:
-        raise UsageError(str(exc)) from None
+        raise UsageError(f"{option}{exc}") from None
 
 
 def _out_folder(path: str) -> Path:
@@ -117,6 +138,7 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
         sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
     except (ValueError, IndexError) as exc:  # a failed solve may have no stance phase
         sol.meta["metrics"] = {"error": str(exc)}
+    sol.meta["variant"] = _variant(args).to_dict()
     figures = {}
     if not args.no_figures:
         figures = {"figures": lambda p: (p.mkdir(), save_solution_figures(model, sol, p))}
@@ -140,7 +162,7 @@ def cmd_track(args: argparse.Namespace) -> int:
     """Track Winter's normative data; the result is the default guess for predictions."""
     from .pipeline import track
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     settings = _settings(args)
     out = _out_folder(args.out)
     speed = args.speed if args.speed_given else None
@@ -152,14 +174,17 @@ def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
     from .pipeline import cached_tracking, guess_from_solution, solve_gait
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     settings = _settings(args)
     costs = _costs(args)
     out = _out_folder(args.out)
     progress = None if args.quiet else sys.stderr
     if args.guess:
-        guess_sol = _load_result(args.guess, model)
+        # a solution of another variant is only a starting point: allowed, and recorded
+        guess_sol = _load_result(args.guess, model, same_parameters=False, option="--guess: ")
         description = f"result folder {args.guess}"
+        if guess_sol.meta.get("model", {}).get("digest") != model.params.digest():
+            description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {guess_sol.meta.get('model', {}).get('digest')})"
     else:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
         description = f"tracking solution (cache {folder})"
@@ -171,7 +196,7 @@ def cmd_predict(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from .plots.gait import save_solution_figures
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     sol = _load_result(args.dir, model)
     folder = Path(args.dir) / "figures"
     folder.mkdir(exist_ok=True)
@@ -183,7 +208,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_animate(args: argparse.Namespace) -> int:
     from .plots.animate import animate
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     sol = _load_result(args.dir, model)
     path = Path(args.output) if args.output else Path(args.dir) / "stick_figure.gif"
     print(f"wrote {animate(model, sol, path)}")
@@ -195,7 +220,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     if not args.mot:
         raise UsageError("--mot: choose an export format (allowed: --mot)")
-    model = _load_model(args.params)
+    model = _load_model(args)
     sol = _load_result(args.dir, model)
     folder = Path(args.dir)
     for f in (write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")):
@@ -210,7 +235,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
     from .analysis.verify import verify
     from .atomic import write_text
 
-    model = _load_model(args.params)
+    model = _load_model(args)
     sol = _load_result(args.dir, model)
     v = verify(model, sol)
     summary = v.summary()
@@ -231,9 +256,9 @@ def cmd_study(args: argparse.Namespace) -> int:
     import json
 
     from .study.config import StudyConfigError, config_from_dict, load_config
-    from .study.report import build_report
     from .study.runner import STUDY_FILE, StudyError, run_study
     from .study.summary import kept, read_rows
+    from .study.tasks import variant_folder
 
     if args.report_only:
         folder = Path(args.report_only)
@@ -241,7 +266,7 @@ def cmd_study(args: argparse.Namespace) -> int:
         if not marker.is_file():
             raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
         config = config_from_dict(json.loads(marker.read_text())["config"])
-        print(f"wrote {build_report(folder, config)}")
+        print(f"wrote {_study_report(folder, config)}")
         return 0
     try:
         config = load_config(args.config)
@@ -256,14 +281,26 @@ def cmd_study(args: argparse.Namespace) -> int:
     except StudyError as exc:
         raise UsageError(str(exc)) from None
     wall = time.perf_counter() - t0
-    report = build_report(folder, config, wall_time_s=wall)
-    rows = read_rows(folder, config)
-    missing = sorted({r["cost"] for r in rows} - set(kept(rows)))
-    print(f"study finished in {wall:.0f} s; summary {folder / 'summary.csv'}; report {report}")
+    report = _study_report(folder, config, wall)
+    missing = []
+    for name in config.variant_names:
+        rows = read_rows(variant_folder(folder, config, name), config, name)
+        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
+    summary = folder / ("variants.csv" if config.variants else "summary.csv")
+    print(f"study finished in {wall:.0f} s; summary {summary}; report {report}")
     if missing:
         print(f"no converged solution for: {', '.join(missing)}", file=sys.stderr)
         return 1
     return 0
+
+
+def _study_report(folder: Path, config, wall: float | None = None) -> Path:
+    from .study.report import build_report
+    from .study.sensitivity import build_variant_report
+
+    if config.variants:
+        return build_variant_report(folder, config, wall_time_s=wall)
+    return build_report(folder, config, wall_time_s=wall)
 
 
 class _SpeedAction(argparse.Action):
@@ -272,13 +309,27 @@ class _SpeedAction(argparse.Action):
         namespace.speed_given = True
 
 
+def _add_model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
+    p.add_argument("--variant", metavar="FILE", help="variant file (TOML: name, [set] table of parameter overrides)")
+    p.add_argument(
+        "--set", action="append", metavar="NAME=VALUE",
+        help="override one parameter by its parameter-file name, with a unit or as a factor: "
+        "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5 (repeatable; after --variant)",
+    )
+
+
 def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None) -> None:
     p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help="average walking speed [m/s] (default 1.1)")
     p.add_argument("--nodes", type=int, default=50, help="collocation nodes over the half cycle (default 50, at least 5)")
     p.add_argument("--scheme", default="euler", help="transcription: euler (default) or midpoint")
     p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance (default 1e-6)")
     p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit (default 3000)")
-    p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
+    p.add_argument(
+        "--tracking-effort-weight", type=float, default=TRACKING_EFFORT_WEIGHT,
+        help=f"weight of the p = 2 effort term in the tracking problem (default {TRACKING_EFFORT_WEIGHT:g})",
+    )
+    _add_model_options(p)
     p.add_argument("--out", required=out_default is None, default=out_default, help="result folder")
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--json", action="store_true", help="print solution.json to standard output")
@@ -292,7 +343,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("model", help="model summary, standing posture and isometric moment curves")
-    p.add_argument("--params", help="parameter file (TOML); default: the packaged gait2d 2010 model")
+    _add_model_options(p)
     p.add_argument("--out", default="out/model", help="folder for the figures (default: out/model)")
     p.add_argument("--no-isometric", action="store_true", help="skip the isometric moment curves")
     p.set_defaults(func=cmd_model)
@@ -328,7 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         p = sub.add_parser(name, help=text)
         p.add_argument("dir", help="result folder")
-        p.add_argument("--params", help="model parameter file the result was made with")
+        _add_model_options(p)  # the model the result was made with
         if name == "animate":
             p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
         if name == "export":

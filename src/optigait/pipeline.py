@@ -17,7 +17,7 @@ import scipy
 
 from . import __version__
 from .model import Model
-from .problem.costs import CostTerm, tracking_cost
+from .problem.costs import TRACKING_EFFORT_WEIGHT, CostTerm, tracking_cost
 from .problem.gait import MAX_SPEED, GaitProblem
 from .problem.guess import resample, winter_guess
 from .problem.winter import winter_data
@@ -41,6 +41,7 @@ class Settings:
     duration_bounds: tuple[float, float] = DEFAULT_DURATION_BOUNDS
     tolerance: float = 1e-6
     max_iterations: int = 3000
+    tracking_effort_weight: float = TRACKING_EFFORT_WEIGHT
 
     def __post_init__(self):
         if self.scheme not in SCHEMES:
@@ -53,6 +54,8 @@ class Settings:
             raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
         if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) or self.max_iterations < 1:
             raise SettingsError(f"--max-iter: must be a whole number >= 1, got {self.max_iterations!r}")
+        if not (isinstance(self.tracking_effort_weight, (int, float)) and 0.0 <= self.tracking_effort_weight < 1e3):
+            raise SettingsError(f"--tracking-effort-weight: must be in [0, 1000), got {self.tracking_effort_weight!r}")
 
     def ipopt(self) -> dict:
         return {"tol": self.tolerance, "max_iter": self.max_iterations}
@@ -121,6 +124,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "problem": problem.describe(),
         "guess": guess_description,
         "ipopt_options": result.ipopt_options,
+        "convergence": result.convergence,
         "model": {"name": model.params.name, "digest": model.params.digest(), "parameters": model.params.to_dict()},
         "versions": versions(),
         "units": {"time": "s", "trunk_x": "m", "trunk_y": "m", "angles": "rad", "lce": "Lceopt", "a": "1", "u": "1", "grf": "N"},
@@ -144,7 +148,7 @@ def track(model: Model, settings: Settings, speed: float | None = None, progress
     lo, hi = s.duration_bounds
     duration = min(max(winter_data().cycle_duration / 2.0, lo), hi)
     guess = winter_guess(model, s.nodes, s.speed, duration)
-    return solve_gait(model, tracking_cost(), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
+    return solve_gait(model, tracking_cost(s.tracking_effort_weight), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
 
 
 def cache_dir() -> Path:
@@ -155,7 +159,7 @@ def cache_dir() -> Path:
 def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
     """The tracking solution for this model, mesh and scheme, computed once and cached."""
     # the package version is part of the key: a solver change makes another tracking solution
-    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}"
+    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}"
     try:
         sol = load_solution(folder, model)
         if sol.converged:

@@ -48,6 +48,8 @@ class SolveResult:
     build_time_s: float
     max_defect: float
     ipopt_options: dict = field(default_factory=dict)
+    convergence: dict = field(default_factory=dict)
+    multipliers: tuple | None = None  # (lam_x, lam_g) of the final pass
 
     def require_converged(self) -> "SolveResult":
         if not self.converged:
@@ -142,27 +144,47 @@ class _stop_on_interrupt:
         return False
 
 
-def solve(
-    transcription: Transcription,
-    guess: Trajectory,
-    ipopt: dict | None = None,
-    progress: TextIO | None = sys.stderr,
-    label: str = "",
-) -> SolveResult:
-    """Solve from ``guess``. ``progress=None`` keeps quiet."""
-    opts = dict(DEFAULT_IPOPT)
-    opts.update(ipopt or {})
+OBJECTIVE_RTOL = 1e-3  # an objective is converged when a re-scaled restart changes it less than this
+MAX_RESTARTS = 4
+# a restart starts from a converged point: keep it (and its multipliers) instead of pushing
+# it into the interior, and start the barrier small
+WARM_START = {
+    "warm_start_init_point": "yes",
+    "mu_init": 1e-6,
+    "warm_start_bound_push": 1e-9,
+    "warm_start_bound_frac": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_slack_bound_frac": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+}
+
+
+@dataclass
+class _Pass:
+    w: np.ndarray
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+    f: float
+    status: str
+    success: bool
+    iterations: int
+    solve_time_s: float
+    build_time_s: float
+    obj_scaling_factor: float
+
+
+def _ipopt_pass(transcription: Transcription, w0, opts: dict, progress, label: str, warm: tuple | None = None) -> _Pass:
     t0 = time.perf_counter()
-    w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
-    if "obj_scaling_factor" not in opts:
-        opts["obj_scaling_factor"] = objective_scale(transcription, w0)
     callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
     solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
     build = time.perf_counter() - t0
+    args = {"x0": w0, "p": transcription.parameters, "lbx": transcription.lbx, "ubx": transcription.ubx, "lbg": transcription.lbg, "ubg": transcription.ubg}
+    if warm is not None:
+        args["lam_x0"], args["lam_g0"] = warm
     t1 = time.perf_counter()
     with _stop_on_interrupt(callback):
-        sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
+        sol = solver(**args)
     solve_time = time.perf_counter() - t1
     if progress is not None:
         progress.write("\n")
@@ -171,16 +193,74 @@ def solve(
         raise KeyboardInterrupt
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
-    w = np.asarray(sol["x"]).ravel()
-    return SolveResult(
-        trajectory=transcription.unpack(w),
+    return _Pass(
+        w=np.asarray(sol["x"]).ravel(),
+        lam_x=np.asarray(sol["lam_x"]).ravel(),
+        lam_g=np.asarray(sol["lam_g"]).ravel(),
+        f=float(sol["f"]),
         status=status,
-        converged=bool(stats.get("success", False)) and status in SUCCESS,
+        success=bool(stats.get("success", False)) and status in SUCCESS,
         iterations=int(stats.get("iter_count", -1)),
-        objective=float(sol["f"]),
-        cost_terms=transcription.cost_terms(w),
         solve_time_s=solve_time,
         build_time_s=build,
-        max_defect=transcription.max_defect(w),
+        obj_scaling_factor=float(opts["obj_scaling_factor"]),
+    )
+
+
+def solve(
+    transcription: Transcription,
+    guess: Trajectory,
+    ipopt: dict | None = None,
+    progress: TextIO | None = sys.stderr,
+    label: str = "",
+    objective_rtol: float | None = OBJECTIVE_RTOL,
+) -> SolveResult:
+    """Solve from ``guess``. ``progress=None`` keeps quiet.
+
+    IPOPT's tolerance is absolute, so a solve that has brought its objective far below the
+    value at the guess (where it was scaled to 1) has a loose relative tolerance. With
+    ``objective_rtol``, a converged solve is restarted from its own solution and multipliers
+    with the objective re-scaled to 1 there, until one restart changes the objective by less
+    than ``objective_rtol`` (relative); only then is the result converged. ``None`` accepts
+    IPOPT's first verdict.
+    """
+    opts = dict(DEFAULT_IPOPT)
+    opts.update(ipopt or {})
+    w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
+    if "obj_scaling_factor" not in opts:
+        opts["obj_scaling_factor"] = objective_scale(transcription, w0)
+    passes = [_ipopt_pass(transcription, w0, opts, progress, label)]
+    change = float("nan")
+    while objective_rtol is not None and passes[-1].success and len(passes) <= MAX_RESTARTS:
+        last = passes[-1]
+        scale = 1.0 / abs(last.f) if np.isfinite(last.f) and abs(last.f) > 1e-300 else 1.0
+        restart_opts = {**opts, **WARM_START, "obj_scaling_factor": scale}
+        passes.append(_ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", (last.lam_x, last.lam_g)))
+        change = abs(passes[-1].f - last.f) / max(abs(last.f), 1e-300)
+        if passes[-1].success and change < objective_rtol:
+            break
+    final = passes[-1]
+    objective_converged = objective_rtol is None or (len(passes) > 1 and final.success and change < objective_rtol)
+    convergence = {
+        "rule": None if objective_rtol is None else f"restart re-scaled to 1 at the last iterate until the objective changes < {objective_rtol:g} (relative)",
+        "objective_converged": bool(objective_converged),
+        "relative_change": change,
+        "passes": [
+            {"status": p.status, "objective": p.f, "iterations": p.iterations, "solve_time_s": p.solve_time_s, "obj_scaling_factor": p.obj_scaling_factor}
+            for p in passes
+        ],
+    }
+    return SolveResult(
+        trajectory=transcription.unpack(final.w),
+        status=final.status if objective_converged or not final.success else f"{final.status}; objective not converged (relative change {change:.2g})",
+        converged=final.success and bool(objective_converged),
+        iterations=sum(p.iterations for p in passes),
+        objective=final.f,
+        cost_terms=transcription.cost_terms(final.w),
+        solve_time_s=sum(p.solve_time_s for p in passes),
+        build_time_s=sum(p.build_time_s for p in passes),
+        max_defect=transcription.max_defect(final.w),
         ipopt_options=opts,
+        convergence=convergence,
+        multipliers=(final.lam_x, final.lam_g),
     )

@@ -10,6 +10,9 @@ from ..model import Model
 from ..results import Solution
 
 CONTACT_THRESHOLD_BW = 0.02  # a foot is in stance while its vertical GRF exceeds 2 % BW
+FOOT_FLAT_BW = 0.005  # foot-flat: the most anterior sole element carries more than this
+PATTERN_SHARE = 0.8  # heel-first (toe-first): the rear (front) half of the sole carries this share at contact
+AROUND_CONTACT_PCT = 10.0  # window for the tibialis anterior activation, % of the cycle either side of contact
 
 
 @dataclass(frozen=True)
@@ -22,6 +25,13 @@ class GaitMetrics:
     peak_stance_knee_flexion_deg: float  # max knee flexion in the first half of stance (weight acceptance, mid-stance)
     peak_knee_flexion_whole_stance_deg: float  # the same over all of stance, pre-swing flexion included
     peak_vasti_activation: float
+    foot_angle_at_contact_deg: float  # sole (heel to toe) against the ground at initial contact, + toe up
+    contact_pattern: str  # heel-first, flat or toe-first: which half of the sole is loaded at initial contact
+    contact_to_foot_flat_ms: float  # from initial contact until the front of the sole is loaded too (0: lands flat or toe-first)
+    impact_peak_time_ms: float  # from initial contact to the first vertical GRF peak
+    peak_tibialis_ant_activation_at_contact: float  # within AROUND_CONTACT_PCT of the cycle either side of contact
+    trunk_lean_mean_deg: float  # forward lean of the trunk (+ forward), mean over the cycle
+    trunk_lean_range_deg: float  # max - min over the cycle
     half_cycle_duration_s: float
     speed_m_s: float
     stride_length_m: float
@@ -66,6 +76,8 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
     a_vasti = max(float(np.max(full.column(n))) for n in vasti)
     duration = sol.duration
     advance = float(sol.states[-1, 0] - sol.states[0, 0])
+    contact = _contact_measures(model, full, run, peaks)
+    lean = -np.degrees(full.column("trunk_angle")[:-1])
     return GaitMetrics(
         stance_fraction=stance_fraction,
         peak_vertical_grf_bw=float(np.max(fy)),
@@ -75,10 +87,43 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
         peak_stance_knee_flexion_deg=float(np.max(-knee_early)) if knee_stance.size else float("nan"),
         peak_knee_flexion_whole_stance_deg=float(np.max(-knee_stance)) if knee_stance.size else float("nan"),
         peak_vasti_activation=a_vasti,
+        **contact,
+        trunk_lean_mean_deg=float(np.mean(lean)),
+        trunk_lean_range_deg=float(np.ptp(lean)),
         half_cycle_duration_s=duration,
         speed_m_s=advance / duration,
         stride_length_m=2.0 * advance,
     )
+
+
+def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list[int]) -> dict:
+    """How the right foot meets the ground: sole angle and loaded half of the sole at the
+    first stance sample, time to foot-flat and to the impact peak, tibialis anterior activity."""
+    n = full.states.shape[0] - 1
+    dt = full.duration / n
+    first = int(run[0])
+    x = full.states[first]
+    kin = model.kinematics(q=x[: model.nq])
+    heel, toe = np.asarray(kin["heel_r"]).ravel(), np.asarray(kin["toe_r"]).ravel()
+    angle = float(np.degrees(np.arctan2(toe[1] - heel[1], toe[0] - heel[0])))
+    fy = np.asarray(model.ground_reaction(x=x)["fy_r"]).ravel()
+    half = fy.size // 2
+    total = float(np.sum(fy))
+    rear = float(np.sum(fy[:half]) + (0.5 * fy[half] if fy.size % 2 else 0.0)) / total if total > 0 else 0.5
+    pattern = "heel-first" if rear >= PATTERN_SHARE else "toe-first" if rear <= 1.0 - PATTERN_SHARE else "flat"
+    front = np.array([float(model.ground_reaction(x=full.states[k])["fy_r"][-1]) for k in run]) / model.params.body_weight
+    loaded = np.flatnonzero(front > FOOT_FLAT_BW)
+    flat_ms = 1000.0 * loaded[0] * dt if loaded.size else float("nan")
+    window = int(round(AROUND_CONTACT_PCT / 100.0 * n))
+    ta = full.column("a_tibialis_ant_r")[:-1]
+    around = np.take(ta, np.arange(first - window, first + window + 1), mode="wrap")
+    return {
+        "foot_angle_at_contact_deg": angle,
+        "contact_pattern": pattern,
+        "contact_to_foot_flat_ms": flat_ms,
+        "impact_peak_time_ms": 1000.0 * (peaks[0] - 1) * dt if peaks else float("nan"),
+        "peak_tibialis_ant_activation_at_contact": float(np.max(around)),
+    }
 
 
 def symmetry_violation(model: Model, sol: Solution) -> float:

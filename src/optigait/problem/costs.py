@@ -139,6 +139,10 @@ def simulated_signals(model: Model, x):
     return ca.vertcat(*out)
 
 
-def tracking_cost(effort_weight: float = 0.1) -> list[CostTerm]:
+# weight of the p = 2 effort term beside Winter tracking (bench/tracking_weight.py measures the choice)
+TRACKING_EFFORT_WEIGHT = 0.1
+
+
+def tracking_cost(effort_weight: float = TRACKING_EFFORT_WEIGHT) -> list[CostTerm]:
     """The tracking problem's objective: Winter tracking plus a small p = 2 effort term."""
     return [WinterTracking(), Effort(exponent=2.0, weighting="unit", weight=effort_weight, name="effort")]

@@ -116,8 +116,10 @@ def _jsonable(obj):
     return obj
 
 
-def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
-    """Read a result folder; with ``model``, check that it was made with the same model."""
+def load_solution(folder: str | Path, model: Model | None = None, same_parameters: bool = True) -> Solution:
+    """Read a result folder; with ``model``, check that it was made with the same model
+    (the same states and muscles, and unless ``same_parameters`` is False the same numbers:
+    a solution of another variant is still a valid initial guess)."""
     folder = Path(folder)
     if not folder.is_dir():
         raise SolutionError(f"result folder '{folder}': not found")
@@ -147,7 +149,7 @@ def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
         if state_names != model.state_names or control_names != model.control_names:
             raise SolutionError(f"result folder '{folder}': made with another model (different states or muscles)")
         digest = meta.get("model", {}).get("digest")
-        if digest != model.params.digest():
+        if same_parameters and digest != model.params.digest():
             raise SolutionError(
                 f"result folder '{folder}': made with other model parameters (digest {digest}, this model {model.params.digest()})"
             )

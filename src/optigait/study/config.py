@@ -12,6 +12,11 @@
     name = "p5_volume"
     p = 5.0
     weighting = "volume"
+
+    [[variants]]           # optional model variants; the whole protocol runs for each,
+    name = "knee-limit-0"  # beside the packaged model ("baseline", always included)
+    [variants.set]
+    "joints.knee.phi_max" = "0 deg"
 """
 
 from __future__ import annotations
@@ -22,10 +27,12 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..model import Model, ParameterError, load_parameters
+from ..model.variants import BASELINE, Variant, variant_from_dict
 from ..pipeline import Settings, SettingsError
-from ..problem.costs import COST_FAMILY, CostError, Effort, family_cost
+from ..problem.costs import COST_FAMILY, TRACKING_EFFORT_WEIGHT, CostError, Effort, family_cost
 
-ALLOWED_KEYS = ("speed", "nodes", "scheme", "tolerance", "max_iterations", "first", "costs", "guesses", "custom")
+ALLOWED_KEYS = ("speed", "nodes", "scheme", "tolerance", "max_iterations", "tracking_effort_weight", "first", "costs", "guesses", "custom", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
 
 
@@ -47,16 +54,20 @@ class StudyConfig:
     scheme: str = "euler"
     tolerance: float = 1e-6
     max_iterations: int = 3000
+    tracking_effort_weight: float = TRACKING_EFFORT_WEIGHT
     first: str = "J2"
     costs: tuple[str, ...] = tuple(COST_FAMILY)
     guesses: tuple[str, ...] = ("tracking", "J2")
     custom: tuple[CustomCost, ...] = field(default_factory=tuple)
+    variants: tuple[Variant, ...] = field(default_factory=tuple)  # besides the baseline
 
     def __post_init__(self):
         try:
             self.settings()
         except SettingsError as exc:
-            raise StudyConfigError(str(exc).replace("--max-iter", "max_iterations").replace("--tol", "tolerance").lstrip("-")) from None
+            raise StudyConfigError(
+                str(exc).replace("--max-iter", "max_iterations").replace("--tol", "tolerance").replace("--tracking-effort-weight", "tracking_effort_weight").lstrip("-")
+            ) from None
         known = set(COST_FAMILY) | {c.name for c in self.custom}
         for c in self.custom:
             if c.name in COST_FAMILY or c.name == "tracking":
@@ -77,9 +88,36 @@ class StudyConfig:
                 raise StudyConfigError(f"guesses: {g!r} is not allowed (allowed: 'tracking', {self.first!r})")
         if not self.guesses:
             raise StudyConfigError("guesses: at least one guess is needed")
+        names = [v.name for v in self.variants]
+        for i, name in enumerate(names):
+            if name == BASELINE or name in names[:i]:
+                raise StudyConfigError(f"variants[{i}].name: {name!r} is taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
+            try:
+                self.variants[i].apply(load_parameters())
+            except ParameterError as exc:
+                raise StudyConfigError(f"variants[{i}] ({name}): {str(exc).removeprefix('--set ')}") from None
+
+    @property
+    def variant_names(self) -> tuple[str, ...]:
+        """Every variant the study runs, the baseline first."""
+        return (BASELINE,) + tuple(v.name for v in self.variants)
+
+    def variant(self, name: str) -> Variant:
+        for v in self.variants:
+            if v.name == name:
+                return v
+        if name == BASELINE:
+            return Variant()
+        raise KeyError(name)
+
+    def model(self, variant: str = BASELINE) -> Model:
+        return Model(self.variant(variant).apply(load_parameters()))
 
     def settings(self) -> Settings:
-        return Settings(speed=self.speed, nodes=self.nodes, scheme=self.scheme, tolerance=self.tolerance, max_iterations=self.max_iterations)
+        return Settings(
+            speed=self.speed, nodes=self.nodes, scheme=self.scheme, tolerance=self.tolerance,
+            max_iterations=self.max_iterations, tracking_effort_weight=self.tracking_effort_weight,
+        )
 
     def cost(self, name: str):
         for c in self.custom:
@@ -92,6 +130,7 @@ class StudyConfig:
         d["costs"] = list(self.costs)
         d["guesses"] = list(self.guesses)
         d["custom"] = [asdict(c) for c in self.custom]
+        d["variants"] = [v.to_dict() for v in self.variants]
         return d
 
     def digest(self) -> str:
@@ -132,10 +171,19 @@ def config_from_dict(doc: dict) -> StudyConfig:
             raise StudyConfigError(f"custom[{i}]: needs name and p")
         customs.append(CustomCost(str(c["name"]), c["p"], c.get("weighting", "unit")))
     kw["custom"] = tuple(customs)
+    raw_variants = kw.pop("variants", [])
+    if not isinstance(raw_variants, list):
+        raise StudyConfigError("variants: must be a list of [[variants]] tables")
+    try:
+        kw["variants"] = tuple(variant_from_dict(v, f"variants[{i}]") for i, v in enumerate(raw_variants))
+    except ParameterError as exc:
+        raise StudyConfigError(str(exc)) from None
     for key, typ in (("speed", (int, float)), ("tolerance", (int, float)), ("nodes", int), ("max_iterations", int), ("scheme", str), ("first", str)):
         if key in kw and (isinstance(kw[key], bool) or not isinstance(kw[key], typ)):
             raise StudyConfigError(f"{key}: wrong type {type(kw[key]).__name__}")
-    for key in ("speed", "tolerance"):
+    if "tracking_effort_weight" in kw and (isinstance(kw["tracking_effort_weight"], bool) or not isinstance(kw["tracking_effort_weight"], (int, float))):
+        raise StudyConfigError(f"tracking_effort_weight: wrong type {type(kw['tracking_effort_weight']).__name__}")
+    for key in ("speed", "tolerance", "tracking_effort_weight"):
         if key in kw:
             kw[key] = float(kw[key])
     return StudyConfig(**kw)

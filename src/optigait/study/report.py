@@ -12,6 +12,7 @@ from matplotlib.figure import Figure
 
 from ..atomic import atomic_file, write_text
 from ..model import Model
+from ..model.variants import BASELINE
 from ..plots.gait import angles_grf_figure, stick_figure
 from ..results import SolutionError, load_solution
 from .config import StudyConfig
@@ -182,11 +183,12 @@ def _cell(v) -> str:
     return "-" if v is None else str(v)
 
 
-def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None) -> Path:
-    """summary.csv, tables, figures and report.html from the saved solves alone."""
+def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None, variant: str = BASELINE) -> Path:
+    """summary.csv, tables, figures and report.html of one variant from its saved solves alone;
+    ``folder`` is the variant's folder."""
     folder = Path(folder)
-    model = Model()
-    rows = read_rows(folder, config)
+    model = config.model(variant)
+    rows = read_rows(folder, config, variant)
     write_summary(folder, rows)
     write_tables(folder, rows)
     sols = _kept_solutions(model, folder, rows)

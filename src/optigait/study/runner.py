@@ -12,7 +12,7 @@ from typing import TextIO
 from ..atomic import write_text
 from ..model import Model
 from .config import StudyConfig
-from .tasks import plan, run_task
+from .tasks import plan, run_task, variant_folder
 
 STUDY_FILE = "study.json"
 
@@ -74,27 +74,31 @@ def run_study(
 
     folder = Path(folder)
     prepare_folder(folder, config)
-    tasks = plan(config)
+    tasks = [t for v in config.variant_names for t in plan(config, v)]
     client, cluster = _client(scheduler, workers)
     t0 = time.perf_counter()
     try:
         futures = {}
         for task in tasks:
-            deps = [futures[d] for d in task.depends]
-            futures[task.id] = client.submit(run_task, task, str(folder.resolve()), config.to_dict(), *deps, key=f"optigait-{task.id}-{time.time_ns()}", pure=False, retries=0)
+            deps = [futures[f"{task.variant}/{d}"] for d in task.depends]
+            where = str(variant_folder(folder, config, task.variant).resolve())
+            futures[task.key] = client.submit(
+                run_task, task, where, config.to_dict(), *deps,
+                key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0,
+            )
         ids = {f.key: tid for tid, f in futures.items()}
         results = {}
         for fut in as_completed(list(futures.values())):
             meta = fut.result()
             tid = ids[fut.key]
             results[tid] = meta
-            stream.write(_line(tid, meta) + f"   {_bar(len(results), len(tasks))}  {time.perf_counter() - t0:.0f} s\n")
+            stream.write(_line(tid if config.variants else tid.split("/", 1)[1], meta) + f"   {_bar(len(results), len(tasks))}  {time.perf_counter() - t0:.0f} s\n")
             stream.flush()
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    return [results[t.id] for t in tasks]
+    return [results[t.key] for t in tasks]
 
 
 def _line(task_id: str, meta: dict) -> str:

@@ -12,13 +12,19 @@ import numpy as np
 from ..atomic import atomic_file
 from ..problem.costs import COST_FAMILY
 from ..results.solution import META_FILE
+from ..model.variants import BASELINE
 from .config import StudyConfig
 from .tasks import plan, task_folder
 
+# gait measures of each solve, as named in GaitMetrics
+MEASURES = (
+    "peak_stance_knee_flexion_deg", "peak_vasti_activation", "impact_peak_grf_bw", "impact_peak_time_ms",
+    "foot_angle_at_contact_deg", "contact_pattern", "contact_to_foot_flat_ms", "peak_tibialis_ant_activation_at_contact",
+    "trunk_lean_mean_deg", "trunk_lean_range_deg", "stance_fraction",
+)
 COLUMNS = (
-    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "iterations",
-    "solve_time_s", "build_time_s", "kept", "local_minimum", "peak_stance_knee_flexion_deg",
-    "peak_vasti_activation", "impact_peak_grf_bw", "stance_fraction", "half_cycle_duration_s",
+    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "objective_relative_change",
+    "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES, "half_cycle_duration_s",
 )
 
 # the paper's section 4: stance knee flexion of 20 deg or more for these costs, straight-legged for the others
@@ -27,12 +33,11 @@ PAPER_STRAIGHT = ("J1", "J5", "J6", "J7")
 KNEE_FLEXION_THRESHOLD_DEG = 20.0
 
 
-def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
-    from ..model import Model
-
-    model = Model()
+def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> list[dict]:
+    """One row per task of ``variant``, read from its variant folder ``folder``."""
+    model = config.model(variant)
     rows = []
-    for task in plan(config):
+    for task in plan(config, variant):
         path = task_folder(folder, task.id) / META_FILE
         try:
             meta = json.loads(path.read_text())
@@ -56,12 +61,10 @@ def read_rows(folder: Path, config: StudyConfig) -> list[dict]:
             "iterations": meta.get("iterations"),
             "solve_time_s": meta.get("solve_time_s"),
             "build_time_s": meta.get("build_time_s"),
+            "objective_relative_change": meta.get("convergence", {}).get("relative_change"),
             "kept": False,
             "local_minimum": False,
-            "peak_stance_knee_flexion_deg": m.get("peak_stance_knee_flexion_deg"),
-            "peak_vasti_activation": m.get("peak_vasti_activation"),
-            "impact_peak_grf_bw": m.get("impact_peak_grf_bw"),
-            "stance_fraction": m.get("stance_fraction"),
+            **{k: m.get(k) for k in MEASURES},
             "half_cycle_duration_s": meta.get("half_cycle_duration_s"),
         })
     choose_kept(rows)

@@ -14,12 +14,13 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from ..atomic import atomic_folder
-from ..model import Model
+from ..model.variants import BASELINE
 from ..results import SolutionError, load_solution
 from ..results.solution import META_FILE
 from .config import StudyConfig
 
 SOLVES = "solves"
+VARIANTS = "variants"
 TRACKING = "tracking"
 
 
@@ -30,6 +31,12 @@ class Task:
     cost: str | None
     guess: str | None  # id of the task whose solution is the initial guess
     depends: tuple[str, ...]
+    variant: str = BASELINE
+
+    @property
+    def key(self) -> str:
+        """Unique over the whole study (task ids repeat across variants)."""
+        return f"{self.variant}/{self.id}"
 
     def digest(self, config: StudyConfig, model_digest: str) -> str:
         spec = {
@@ -41,22 +48,29 @@ class Task:
         return hashlib.sha256(json.dumps(spec, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def plan(config: StudyConfig) -> list[Task]:
+def plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
     """The paper's protocol in dependency order: tracking; the first cost from tracking;
     every other cost from each guess (tracking, the first cost's solution)."""
     first = f"{config.first}-from-{TRACKING}"
-    tasks = [Task(TRACKING, "track", None, None, ()), Task(first, "predict", config.first, TRACKING, (TRACKING,))]
+    tasks = [Task(TRACKING, "track", None, None, (), variant), Task(first, "predict", config.first, TRACKING, (TRACKING,), variant)]
     for cost in config.costs:
         if cost == config.first:
             continue
         for g in config.guesses:
             source = TRACKING if g == TRACKING else first
-            tasks.append(Task(f"{cost}-from-{g}", "predict", cost, source, (source,)))
+            tasks.append(Task(f"{cost}-from-{g}", "predict", cost, source, (source,), variant))
     return tasks
 
 
-def task_folder(study: Path, task_id: str) -> Path:
-    return Path(study) / SOLVES / task_id
+def variant_folder(study: Path, config: StudyConfig, variant: str) -> Path:
+    """Where one variant's solves, summary, figures and report live: the study folder itself
+    when the study has no variants, else ``variants/<name>/`` (the baseline included)."""
+    return Path(study) / VARIANTS / variant if config.variants else Path(study)
+
+
+def task_folder(folder: Path, task_id: str) -> Path:
+    """``folder``: the variant folder (see ``variant_folder``)."""
+    return Path(folder) / SOLVES / task_id
 
 
 def finished(study: Path, task: Task, digest: str) -> dict | None:
@@ -77,7 +91,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     from .config import config_from_dict
 
     config = config_from_dict(config_dict)
-    model = Model()
+    model = config.model(task.variant)
     digest = task.digest(config, model.params.digest())
     done = finished(Path(study), task, digest)
     if done is not None:
@@ -101,6 +115,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
                 guess_description=f"study task {task.guess}",
             )
             sol.meta["guess_converged"] = guess.converged
+        sol.meta["variant"] = config.variant(task.variant).to_dict()
         try:
             sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
         except (ValueError, IndexError) as exc:

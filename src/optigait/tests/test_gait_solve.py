@@ -7,24 +7,16 @@ import pytest
 
 from optigait.analysis.metrics import gait_metrics, speed_violation, symmetry_violation
 from optigait.analysis.verify import verify
-from optigait.problem.costs import WinterTracking, simulated_signals
+from optigait.analysis.tracking import tracking_summary
 from optigait.results import load_solution
 
 
 def test_tracking_converges_within_one_sd_of_winter(model, solved):
     sol = load_solution(solved["track"], model)
     assert sol.converged and sol.meta["status"] == "Solve_Succeeded"
-    term = WinterTracking()
-    tau = sol.time / sol.duration
-    ref = term.parameters(tau)
-    n = len(term.SIGNALS)
-    z = []
-    for k in range(sol.nodes + 1):
-        sim = np.asarray(simulated_signals(model, sol.states[k])).ravel()
-        z.append((sim - ref[:n, k]) / ref[n:, k])
-    z = np.array(z)
-    assert np.sqrt(np.mean(z**2)) < 1.0  # "well within one standard deviation" on average
-    assert np.mean(np.abs(z) < 1.0) > 0.8  # and most samples inside the band
+    fit = tracking_summary(model, sol)
+    assert fit["rms_z"] < 1.0  # "well within one standard deviation" on average
+    assert fit["share_within_1sd"] > 0.8  # and most samples inside the band
 
 
 def test_prediction_converges_and_satisfies_its_constraints(model, solved):

@@ -1,0 +1,224 @@
+"""Model variants: named sets of parameter overrides on a parameter set.
+
+An override names one number by the parameter file's own path and gives its new value with
+a unit, or a factor:
+
+    joints.knee.phi_max=0deg          a new value, in any unit of the field's dimension
+    muscle_model.t_act=10 ms
+    muscles.vasti.f_max=x0.5          "x" scales the current value (both legs)
+    muscles.vasti_r.f_max=x0.5        one leg only
+    contact.n_elements=2              whole numbers and dimensionless fields need no unit
+
+A variant file (TOML) holds the same entries under ``[set]``:
+
+    name = "knee-limit-0"
+    [set]
+    "joints.knee.phi_max" = "0 deg"
+    "contact.n_elements" = 2
+
+Overrides are applied in order to frozen parameter objects and the result is validated, so
+a variant can never hold a value the parameter file itself would refuse.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .parameters import (
+    _CONTACT_DIMS,
+    _JOINT_DIMS,
+    _MUSCLE_DIMS,
+    _MUSCLE_MODEL_DIMS,
+    _SEGMENT_DIMS,
+    MUSCLE_GROUPS,
+    SIDES,
+    ParameterError,
+    Parameters,
+    validate,
+)
+from .units import to_si, units_of
+
+BASELINE = "baseline"
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+_VALUE = re.compile(r"^\s*(?P<scale>x)?\s*(?P<number>[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*(?P<unit>\S.*?)?\s*$")
+_VARIANT_KEYS = ("name", "description", "set")
+
+
+@dataclass(frozen=True)
+class Override:
+    """One parsed override: the path, and either a value in SI units or a scale factor."""
+
+    path: str
+    text: str  # as the user wrote it, for the record
+    value: float | None = None
+    scale: float | None = None
+
+    def new_value(self, old: float) -> float:
+        return old * self.scale if self.scale is not None else self.value
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A named set of overrides; ``Variant()`` is the packaged model unchanged."""
+
+    name: str = BASELINE
+    overrides: tuple[Override, ...] = field(default_factory=tuple)
+    description: str = ""
+
+    def apply(self, params: Parameters) -> Parameters:
+        for o in self.overrides:
+            params = apply_override(params, o)
+        validate_named(params, self.overrides)
+        return params
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "description": self.description, "set": {o.path: o.text for o in self.overrides}}
+
+
+def _dims(path: str) -> tuple[str, str]:
+    """(dimension, table) of a parameter path; ParameterError for an unknown one."""
+    parts = path.split(".")
+    tables = {
+        "segments": (_SEGMENT_DIMS, ("trunk", "thigh", "shank", "foot")),
+        "joints": (_JOINT_DIMS, ("hip", "knee", "ankle")),
+        "muscles": (_MUSCLE_DIMS, MUSCLE_GROUPS + tuple(f"{g}_{s}" for g in MUSCLE_GROUPS for s in SIDES)),
+    }
+    flat = {"muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"}}
+    head = parts[0]
+    if head in tables and len(parts) == 3:
+        dims, records = tables[head]
+        if parts[1] not in records:
+            raise ParameterError(f"--set {path}: unknown {head[:-1] if head != 'muscles' else 'muscle'} {parts[1]!r} (allowed: {', '.join(records)})")
+        if parts[2] not in dims:
+            raise ParameterError(f"--set {path}: unknown field {parts[2]!r} (allowed: {', '.join(dims)})")
+        return dims[parts[2]], head
+    if head in flat and len(parts) == 2:
+        if parts[1] not in flat[head]:
+            raise ParameterError(f"--set {path}: unknown field {parts[1]!r} (allowed: {', '.join(flat[head])})")
+        return flat[head][parts[1]], head
+    allowed = "segments.<segment>.<field>, joints.<joint>.<field>, muscles.<muscle>[_r|_l].<field>, muscle_model.<field>, contact.<field>, environment.gravity"
+    raise ParameterError(f"--set {path}: unknown parameter (allowed: {allowed})")
+
+
+def parse_override(path: str, raw: Any) -> Override:
+    """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI."""
+    path = path.strip()
+    dim, _ = _dims(path)
+    text = str(raw).strip() if not isinstance(raw, bool) else None
+    if text is None or text == "":
+        raise ParameterError(f"--set {path}: give a value (a number with a unit, or x<factor>)")
+    m = _VALUE.match(text)
+    if not m:
+        raise ParameterError(f"--set {path}: cannot read {text!r} (write e.g. '0deg', '10 ms' or 'x0.5')")
+    number, unit = float(m["number"]), m["unit"]
+    if m["scale"]:
+        if unit:
+            raise ParameterError(f"--set {path}: a factor takes no unit, got {text!r}")
+        if not number > 0:
+            raise ParameterError(f"--set {path}: a factor must be > 0, got {text!r}")
+        if dim == "count":
+            raise ParameterError(f"--set {path}: a count cannot be scaled; give a whole number")
+        return Override(path, text, scale=number)
+    if dim == "count":
+        if unit or not number.is_integer() or number < 1:
+            raise ParameterError(f"--set {path}: must be a whole number >= 1, got {text!r}")
+        return Override(path, text, value=number)
+    if unit is None:
+        if dim != "dimensionless":
+            raise ParameterError(f"--set {path}: give a unit (allowed: {', '.join(units_of(dim))}) or a factor x<number>")
+        unit = "1"
+    try:
+        return Override(path, text, value=to_si(number, unit, dim))
+    except ValueError as exc:
+        raise ParameterError(f"--set {path}: {exc}") from None
+
+
+def parse_assignment(text: str) -> Override:
+    """``NAME=VALUE`` from the command line."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise ParameterError(f"--set {text}: write NAME=VALUE, e.g. joints.knee.phi_max=0deg")
+    return parse_override(name, value)
+
+
+def apply_override(params: Parameters, o: Override) -> Parameters:
+    parts = o.path.split(".")
+    head = parts[0]
+    if head == "environment":
+        return dataclasses.replace(params, gravity=o.new_value(params.gravity))
+    if head in ("muscle_model", "contact"):
+        record = getattr(params, head)
+        key = parts[1]
+        new = o.new_value(getattr(record, key))
+        if key == "n_elements":
+            new = int(new)
+        return dataclasses.replace(params, **{head: dataclasses.replace(record, **{key: new})})
+    name, key = parts[1], parts[2]
+    if head == "muscles":
+        targets = {name} if name in params.muscle_names else {f"{name}_{s}" for s in SIDES}
+        muscles = tuple(
+            dataclasses.replace(m, **{key: o.new_value(getattr(m, key))}) if m.name in targets else m for m in params.muscles
+        )
+        return dataclasses.replace(params, muscles=muscles)
+    table = dict(getattr(params, head))
+    table[name] = dataclasses.replace(table[name], **{key: o.new_value(getattr(table[name], key))})
+    return dataclasses.replace(params, **{head: table})
+
+
+def validate_named(params: Parameters, overrides: tuple[Override, ...]) -> None:
+    """validate(), with the message led by the overrides that produced the bad value."""
+    try:
+        validate(params)
+    except ParameterError as exc:
+        if not overrides:
+            raise
+        raise ParameterError(f"--set {', '.join(o.path + '=' + o.text for o in overrides)}: {exc}") from None
+
+
+def variant_from_dict(doc: Any, where: str) -> Variant:
+    """A variant from a parsed table: ``name``, optional ``description``, ``set`` table."""
+    if not isinstance(doc, dict):
+        raise ParameterError(f"{where}: must be a table with name and set")
+    for key in doc:
+        if key not in _VARIANT_KEYS:
+            raise ParameterError(f"{where}.{key}: unknown key (allowed: {', '.join(_VARIANT_KEYS)})")
+    name = doc.get("name")
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ParameterError(f"{where}.name: must be a name of letters, digits, '-', '_' or '.', got {name!r}")
+    entries = doc.get("set", {})
+    if not isinstance(entries, dict):
+        raise ParameterError(f"{where}.set: must be a table of \"parameter.path\" = value")
+    try:
+        overrides = tuple(parse_override(k, v) for k, v in entries.items())
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {str(exc).removeprefix('--set ')}") from None
+    description = doc.get("description", "")
+    if not isinstance(description, str):
+        raise ParameterError(f"{where}.description: must be text")
+    return Variant(name=name, overrides=overrides, description=description)
+
+
+def load_variant(path: str | Path) -> Variant:
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"--variant {path}: not found")
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"--variant {path}: not valid TOML ({exc})") from None
+    return variant_from_dict(doc, f"--variant {path}")
+
+
+def command_line_variant(variant_file: str | None, assignments: list[str] | None) -> Variant:
+    """The variant of ``--variant FILE`` followed by ``--set`` options (later ones win)."""
+    base = load_variant(variant_file) if variant_file else Variant()
+    extra = tuple(parse_assignment(a) for a in assignments or ())
+    if not extra:
+        return base
+    name = base.name if base.name != BASELINE else "custom"
+    return Variant(name=name, overrides=base.overrides + extra, description=base.description)

@@ -1,0 +1,146 @@
+"""A study over model variants: what the paper's findings depend on.
+
+Each variant's folder holds an ordinary study (solves, summary, figures, report); this module
+puts the kept solutions of all variants side by side: ``variants.csv`` (one row per variant
+and cost), one figure (knee flexion and impact peak per cost, a line per variant) and the
+top-level report.html with the section *What the finding depends on*.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..atomic import atomic_file, write_text
+from .config import StudyConfig
+from .report import _img, _table, build_report
+from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2
+from .tasks import VARIANTS, variant_folder
+
+COLUMNS = (
+    "variant", "cost", "kept_task", "converged_solves", "objective", "peak_stance_knee_flexion_deg", "knee_class",
+    "paper_class", "agrees_with_paper", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern",
+    "contact_to_foot_flat_ms", "trunk_lean_mean_deg", "peak_vasti_activation", "peak_tibialis_ant_activation_at_contact",
+)
+IMPACT_LIMIT_BW = 1.5  # "a heel strike without a slap": the issue's and Winter's range is 1.0-1.3 BW
+
+
+def _paper_class(cost: str) -> str | None:
+    return "flexed" if cost in PAPER_FLEXED else "straight" if cost in PAPER_STRAIGHT else None
+
+
+def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[str, float | None]]:
+    """Rows of variants.csv, and r(knee flexion, peak Vasti) per variant."""
+    out, corr = [], {}
+    for name in config.variant_names:
+        rows = read_rows(variant_folder(folder, config, name), config, name)
+        best = kept(rows)
+        corr[name] = table2(rows)[1]
+        for cost in config.costs:
+            r = best.get(cost)
+            n_ok = sum(1 for row in rows if row["cost"] == cost and row["converged"])
+            knee = r["peak_stance_knee_flexion_deg"] if r else None
+            ours = None if knee is None else "flexed" if knee >= KNEE_FLEXION_THRESHOLD_DEG else "straight"
+            paper = _paper_class(cost)
+            out.append({
+                "variant": name,
+                "cost": cost,
+                "kept_task": r["task"] if r else None,
+                "converged_solves": n_ok,
+                "objective": r["objective"] if r else None,
+                "peak_stance_knee_flexion_deg": knee,
+                "knee_class": ours,
+                "paper_class": paper,
+                "agrees_with_paper": None if ours is None or paper is None else ours == paper,
+                **{k: (r[k] if r else None) for k in COLUMNS[9:]},
+            })
+    return out, corr
+
+
+def write_variants_csv(folder: Path, rows: list[dict]) -> Path:
+    path = Path(folder) / "variants.csv"
+    with atomic_file(path) as tmp, open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
+    return path
+
+
+def dependence_figure(rows: list[dict], costs: tuple[str, ...]) -> Figure:
+    fig = Figure(figsize=(11, 4.5), layout="constrained")
+    ax_knee, ax_impact = fig.subplots(1, 2, sharex=True)
+    x = np.arange(len(costs))
+    for name in dict.fromkeys(r["variant"] for r in rows):
+        by_cost = {r["cost"]: r for r in rows if r["variant"] == name}
+        for ax, key in ((ax_knee, "peak_stance_knee_flexion_deg"), (ax_impact, "impact_peak_grf_bw")):
+            y = [by_cost[c][key] if by_cost.get(c) and by_cost[c][key] is not None else np.nan for c in costs]
+            ax.plot(x, y, marker="o", label=name)
+    ax_knee.axhline(KNEE_FLEXION_THRESHOLD_DEG, color="k", lw=0.8, ls="--")
+    ax_knee.set_ylabel("stance knee flexion (deg)")
+    ax_impact.axhline(IMPACT_LIMIT_BW, color="k", lw=0.8, ls="--")
+    ax_impact.set_ylabel("impact peak of vertical GRF (BW)")
+    for ax in (ax_knee, ax_impact):
+        ax.set_xticks(x, costs)
+        ax.grid(alpha=0.3)
+    ax_impact.legend(fontsize=7, loc="best")
+    fig.suptitle("What the finding depends on: kept solution per cost and model variant")
+    return fig
+
+
+def _verdicts(rows: list[dict], corr: dict[str, float | None], config: StudyConfig) -> list[str]:
+    lines = []
+    for name in config.variant_names:
+        mine = [r for r in rows if r["variant"] == name]
+        judged = [r for r in mine if r["agrees_with_paper"] is not None]
+        agree = sum(bool(r["agrees_with_paper"]) for r in judged)
+        soft = [r["cost"] for r in mine if r["cost"] in PAPER_FLEXED and r["impact_peak_grf_bw"] is not None
+                and r["impact_peak_grf_bw"] < IMPACT_LIMIT_BW and r["contact_pattern"] == "heel-first"]
+        r_text = "-" if corr.get(name) is None else f"{corr[name]:.2f}"
+        lines.append(
+            f"{name}: knee-flexion class agrees with the paper for {agree} of {len(judged)} costs; r(knee, Vasti) = {r_text}; "
+            f"fatigue-like costs with a heel-first contact and an impact below {IMPACT_LIMIT_BW} BW: {', '.join(soft) or 'none'}."
+        )
+    return lines
+
+
+def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None) -> Path:
+    """Every variant's own report, variants.csv, the dependence figure and the top-level report."""
+    folder = Path(folder)
+    for name in config.variant_names:
+        build_report(variant_folder(folder, config, name), config, variant=name)
+    rows, corr = variant_rows(folder, config)
+    write_variants_csv(folder, rows)
+    fig = dependence_figure(rows, config.costs)
+    figures = folder / "figures"
+    figures.mkdir(exist_ok=True)
+    for ext in ("png", "svg"):
+        with atomic_file(figures / f"variants_dependence.{ext}", suffix=f".{ext}") as tmp:
+            fig.savefig(tmp, dpi=90)
+    cols = ["variant", "cost", "peak_stance_knee_flexion_deg", "agrees_with_paper", "impact_peak_grf_bw", "foot_angle_at_contact_deg",
+            "contact_pattern", "contact_to_foot_flat_ms", "trunk_lean_mean_deg", "peak_vasti_activation", "converged_solves"]
+    overrides = [{"variant": v.name, "overrides": "; ".join(f"{o.path} = {o.text}" for o in v.overrides), "description": v.description}
+                 for v in config.variants]
+    links = "".join(
+        f"<li><a href='{VARIANTS}/{html.escape(n)}/report.html'>{html.escape(n)}</a></li>" for n in config.variant_names
+    )
+    timing = f"<p>Study wall time {wall_time_s:.0f} s.</p>" if wall_time_s else ""
+    parts = [
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>optigait variant study</title>",
+        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;font-size:12px}"
+        "td,th{border:1px solid #bbb;padding:2px 6px}img{max-width:100%}</style></head><body>",
+        "<h1>optigait: the paper's protocol over model variants</h1>",
+        timing,
+        "<h2>Variants</h2>" + _table(overrides, ["variant", "overrides", "description"]) if overrides else "",
+        "<h2>What the finding depends on</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows, corr, config)) + "</ul>",
+        _table(rows, cols),
+        f"<figure>{_img(fig)}<figcaption>Stance knee flexion (left; dashed: the paper's 20 deg) and impact peak of the vertical GRF "
+        f"(right; dashed: {IMPACT_LIMIT_BW} BW) of the kept solution of each cost, one line per variant.</figcaption></figure>",
+        f"<h2>Each variant's own report</h2><ul>{links}</ul>",
+        "</body></html>",
+    ]
+    return write_text(folder / "report.html", "\n".join(parts))
