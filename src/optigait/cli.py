@@ -174,9 +174,16 @@ def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
     from .pipeline import cached_tracking, guess_from_solution, solve_gait
 
+    from .problem.costs import CostError
+    from .problem.gait import check_max_grf
+
     model = _load_model(args)
     settings = _settings(args)
     costs = _costs(args)
+    try:
+        check_max_grf(args.max_grf)
+    except CostError as exc:
+        raise UsageError(f"--{exc}") from None
     out = _out_folder(args.out)
     progress = None if args.quiet else sys.stderr
     if args.guess:
@@ -189,7 +196,10 @@ def cmd_predict(args: argparse.Namespace) -> int:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
         description = f"tracking solution (cache {folder})"
     guess = guess_from_solution(guess_sol, settings)
-    sol = solve_gait(model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description)
+    sol = solve_gait(
+        model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description,
+        max_vertical_grf_bw=args.max_grf,
+    )
     return _finish(model, sol, out, args)
 
 
@@ -360,6 +370,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 (> 0)")
     p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume")
     p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
+    p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_predict)
 

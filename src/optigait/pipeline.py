@@ -93,9 +93,13 @@ def solve_gait(
     guess_description: str = "",
     kind: str = "predict",
     ipopt: dict | None = None,
+    max_vertical_grf_bw: float | None = None,
 ) -> Solution:
-    """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
-    problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
+    """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit;
+    ``max_vertical_grf_bw``: an optional limit on each foot's vertical GRF."""
+    problem = GaitProblem(
+        model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw
+    )
     transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
     result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
     return to_solution(model, problem, settings, result, guess_description, kind)

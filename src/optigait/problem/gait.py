@@ -7,11 +7,12 @@ Over half a gait cycle of free duration T:
                x(T) = mirror(x(0)) + [speed*T, 0, ..., 0]   (symmetry, periodicity, speed)
                trunk_x(0) = 0                               (the ground has no origin)
                0 <= u <= 1, 0 <= a <= 1, joint angles in the model's range, ...
+               optionally  f_y,foot(t) <= max_vertical_grf_bw * body weight
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -24,13 +25,19 @@ from .costs import CostError, CostTerm
 MAX_SPEED = 5.0  # m/s: faster is not walking, and not a model regime we check
 
 
+def check_max_grf(limit: float | None) -> None:
+    """A vertical GRF limit must leave room for single support (the body on one foot)."""
+    if limit is not None and not (isinstance(limit, (int, float)) and limit > 1.0):
+        raise CostError(f"max-grf: must be > 1 body weight (one foot carries the body in single support), got {limit!r}")
+
+
 @dataclass
 class GaitProblem:
     model: Model
     costs: list[CostTerm]
     speed: float = 1.1  # m/s, average forward speed
     duration: tuple[float, float] = (0.3, 0.9)  # s, bounds of the half-cycle duration
-    extra: dict = field(default_factory=dict)
+    max_vertical_grf_bw: float | None = None  # optional limit on each foot's vertical GRF [body weights]
 
     def __post_init__(self):
         if not (0.0 < self.speed <= MAX_SPEED):
@@ -40,6 +47,7 @@ class GaitProblem:
         lo, hi = self.duration
         if not (0.0 < lo <= hi):
             raise CostError(f"duration: need 0 < lower <= upper, got {self.duration!r}")
+        check_max_grf(self.max_vertical_grf_bw)
 
     # ------------------------------------------------------------------ the maths
     def mirror(self, x):
@@ -77,6 +85,12 @@ class GaitProblem:
             blocks = [np.asarray(c.parameters(tau), dtype=float).reshape(c.n_parameters, len(tau)) for c in self.costs]
             return np.vstack(blocks) if blocks else np.zeros((0, len(tau)))
 
+        path = path_lb = path_ub = None
+        if self.max_vertical_grf_bw is not None:
+            grf = m.ground_reaction(x)[0] / m.params.body_weight
+            path = ca.Function("vertical_grf", [x], [ca.vertcat(grf[1], grf[3])])
+            path_lb, path_ub = np.full(2, -np.inf), np.full(2, self.max_vertical_grf_bw)
+
         return OCP(
             nx=m.nx,
             nu=m.nu,
@@ -97,6 +111,9 @@ class GaitProblem:
             stage_parameters=stage_parameters,
             x_first_lb=first_lb,
             x_first_ub=first_ub,
+            path=path,
+            path_lb=path_lb,
+            path_ub=path_ub,
         )
 
     def describe(self) -> dict:
@@ -104,4 +121,5 @@ class GaitProblem:
             "speed_m_s": self.speed,
             "half_cycle_duration_bounds_s": list(self.duration),
             "costs": [c.describe() for c in self.costs],
+            "max_vertical_grf_bw": self.max_vertical_grf_bw,
         }

@@ -32,7 +32,8 @@ class OCP:
     ``stage_cost`` returns the vector of terms L_i; ``cost_names`` names them.
     ``stage_parameters(tau)`` gives the numeric parameters p at normalized times tau (for
     reference data in tracking costs); a problem without any returns an empty (0, n) array.
-    ``x_first_lb``/``x_first_ub`` optionally tighten the bounds at the first node.
+    ``x_first_lb``/``x_first_ub`` optionally tighten the bounds at the first node;
+    ``path`` is an optional constraint ``path_lb <= path(x) <= path_ub`` at every evaluation point.
     """
 
     nx: int
@@ -54,6 +55,9 @@ class OCP:
     stage_parameters: Callable[[np.ndarray], np.ndarray] = field(default=lambda tau: np.zeros((0, len(tau))))
     x_first_lb: np.ndarray | None = None
     x_first_ub: np.ndarray | None = None
+    path: ca.Function | None = None  # x -> h, with path_lb <= h <= path_ub at every evaluation point
+    path_lb: np.ndarray | None = None
+    path_ub: np.ndarray | None = None
 
 
 @dataclass
@@ -132,12 +136,16 @@ class Transcription(ABC):
         g_boundary = o.boundary(x[:, 0], x[:, -1], duration)
         self._n_defects = n * o.nx
         g = ca.vertcat(ca.vec(defects), g_boundary)
+        path_lb, path_ub = np.zeros(0), np.zeros(0)
+        if o.path is not None:
+            g = ca.vertcat(g, ca.vec(o.path.map(n)(xe)))
+            path_lb, path_ub = np.tile(o.path_lb, n), np.tile(o.path_ub, n)
         self.nlp = {"x": w, "p": ca.vec(self._params), "f": ca.sum1(cost_terms), "g": g}
         self.cost_terms_function = ca.Function("cost_terms", [w, self.nlp["p"]], [cost_terms])
         self.defects_function = ca.Function("defects", [w], [ca.vec(defects)])
         self.parameters = p.ravel(order="F")
-        self.lbg = np.concatenate([np.zeros(self._n_defects), o.boundary_lb])
-        self.ubg = np.concatenate([np.zeros(self._n_defects), o.boundary_ub])
+        self.lbg = np.concatenate([np.zeros(self._n_defects), o.boundary_lb, path_lb])
+        self.ubg = np.concatenate([np.zeros(self._n_defects), o.boundary_ub, path_ub])
         lbx, ubx = self._bounds()
         self.lbx, self.ubx = lbx, ubx
 

@@ -23,7 +23,7 @@ def test_packaged_parameters_are_the_paper_model():
     assert p.contact.n_elements == 10 and len(p.contact.points) == 10
     assert p.contact.points[0][0] == pytest.approx(-0.06) and p.contact.points[-1][0] == pytest.approx(0.1636)
     assert p.muscle_model.c1 == pytest.approx(1 / 0.05 - 1 / 0.06)
-    assert p.joints["knee"].phi_max == pytest.approx(5 * 3.141592653589793 / 180)
+    assert p.joints["knee"].phi_max == 0.0  # the isometric figure of the manual, see the parameter file
 
 
 def test_other_units_give_the_same_numbers(tmp_path):

@@ -43,7 +43,7 @@ BASE = load_parameters()
 @pytest.mark.parametrize(
     "assignment, field, expected",
     [
-        ("joints.knee.phi_max=0deg", "joints.knee.phi_max", 0.0),
+        ("joints.knee.phi_max=5deg", "joints.knee.phi_max", math.radians(5)),
         ("joints.knee.phi_max=-5 deg", "joints.knee.phi_max", math.radians(-5)),
         ("muscle_model.t_act=10ms", "muscle_model.t_act", 0.01),
         ("muscle_model.g_max=1.8", "muscle_model.g_max", 1.8),

@@ -1,6 +1,7 @@
 """The study through the real Dask path, on a coarse mesh with two costs."""
 
 import csv
+import json
 import os
 import signal
 import socket
@@ -9,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
@@ -170,3 +172,64 @@ def test_defaults_are_the_papers_protocol():
     assert len(tasks) == 2 + 7 * 2  # tracking, J2, and the other seven costs from two guesses
     with pytest.raises(StudyConfigError, match="custom.name"):
         config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
+
+
+VARIANTS = '''nodes = 20
+tolerance = 1e-4
+costs = ["J2"]
+guesses = ["tracking"]
+[[variants]]
+name = "knee-minus5"
+[variants.set]
+"joints.knee.phi_max" = "-5 deg"
+'''
+
+
+def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path):
+    cfg = tmp_path / "variants.toml"
+    cfg.write_text(VARIANTS)
+    out = tmp_path / "run"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "optigait", "study", "--config", str(cfg), "--out", str(out), "--workers", "2"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
+        env=dict(os.environ, OMP_NUM_THREADS="1"),
+    )
+    assert "tracking" in p.stdout.readline()  # a first finished solve, then the kill
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    done = [d for d in (out / "variants").glob("*/solves/*") if not d.name.startswith(".")]
+    assert 1 <= len(done) < 4
+    r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("finished earlier") == len(done)
+    with open(out / "variants.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert [(t["variant"], t["cost"]) for t in table] == [("baseline", "J2"), ("knee-minus5", "J2")]
+    assert all(t["kept_task"] == "J2-from-tracking" and t["converged_solves"] == "1" for t in table)
+    for name, knee_max in (("baseline", 0.0), ("knee-minus5", -5.0)):
+        meta = json.loads((out / "variants" / name / "solves" / "J2-from-tracking" / "solution.json").read_text())
+        assert meta["converged"] and meta["convergence"]["objective_converged"]
+        assert meta["model"]["parameters"]["joints"]["knee"]["phi_max"] == pytest.approx(np.radians(knee_max))
+        assert meta["variant"]["name"] == name and rows(out / "variants" / name)[1]["task"] == "J2-from-tracking"
+    report = (out / "report.html").read_text()
+    assert "What the finding depends on" in report and "knee-minus5" in report and "data:image/png;base64," in report
+    assert (out / "figures" / "variants_dependence.png").stat().st_size > 1000
+    assert (out / "variants" / "knee-minus5" / "report.html").is_file()
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
+        ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
+        ('[[variants]]\nname = "a"\n[variants.set]\n"joints.knee.phi_max" = "0"\n', "variants[0]: joints.knee.phi_max: give a unit"),
+        ('[[variants]]\nname = "a"\nset = 3\n', "variants[0].set"),
+    ],
+)
+def test_bad_variants_in_a_study_file(tmp_path, text, words):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(text)
+    out = tmp_path / "out"
+    r = study("--config", str(cfg), "--out", str(out))
+    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert not out.exists()
