@@ -139,8 +139,11 @@ def simulated_signals(model: Model, x):
     return ca.vertcat(*out)
 
 
-# weight of the p = 2 effort term beside Winter tracking (bench/tracking_weight.py measures the choice)
-TRACKING_EFFORT_WEIGHT = 0.1
+# Weight of the p = 2 effort term beside Winter tracking: the largest that keeps every tracked
+# signal within 1 SD (RMS), as the paper asks of its tracking solution (bench/tracking_weight.py,
+# 50 nodes: worst signal 0.50 SD at 0.1, 0.60 at 10, 0.73 at 30, 1.05 at 100). More weight means
+# less co-contraction in the guess of every prediction (peak activation 0.91 at 0.1, 0.66 at 30).
+TRACKING_EFFORT_WEIGHT = 30.0
 
 
 def tracking_cost(effort_weight: float = TRACKING_EFFORT_WEIGHT) -> list[CostTerm]:

@@ -87,3 +87,34 @@ def test_free_duration_and_cost_split():
     assert res.cost_terms["effort"] == pytest.approx(12.0 / 2.0**4, rel=0.01)
     assert res.cost_terms["one"] == pytest.approx(1.0, rel=1e-12)
     assert res.objective == pytest.approx(sum(res.cost_terms.values()), rel=1e-12)
+
+
+def _quartic(n=40):
+    """min (1/T) int u^4: from u = 100 the objective falls by 1e-6, where an absolute
+    tolerance is a loose relative one."""
+    x = ca.SX.sym("x", 2)
+    u = ca.SX.sym("u", 1)
+    p = ca.SX.sym("p", 0)
+    ocp = dataclasses.replace(_ocp(), stage_cost=ca.Function("L", [x, u, p], [u**4]))
+    return SCHEMES["euler"](ocp, n), Trajectory(x=np.zeros((n + 1, 2)), u=np.full((n, 1), 100.0), duration=1.0)
+
+
+def test_a_converged_solve_is_restarted_rescaled_until_the_objective_settles():
+    tr, guess = _quartic()
+    res = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None)
+    passes = res.convergence["passes"]
+    assert res.converged and res.convergence["objective_converged"] and len(passes) >= 2
+    for before, after in zip(passes, passes[1:]):  # each restart scales the objective to 1 where the last pass ended
+        assert after["obj_scaling_factor"] == pytest.approx(1.0 / before["objective"], rel=1e-12)
+    assert abs(passes[-1]["objective"] - passes[-2]["objective"]) < 1e-3 * passes[-2]["objective"]
+    assert res.iterations == sum(p["iterations"] for p in passes)
+    first = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=None)
+    assert len(first.convergence["passes"]) == 1 and first.converged
+    assert first.objective == pytest.approx(passes[0]["objective"], rel=1e-12)  # the first pass is today's solve
+
+
+def test_an_objective_that_never_settles_is_not_converged():
+    tr, guess = _quartic()
+    res = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=0.0)  # no change is < 0
+    assert not res.converged and not res.convergence["objective_converged"]
+    assert "objective not converged" in res.status and len(res.convergence["passes"]) == 5
