@@ -27,9 +27,11 @@ def _variant(args: argparse.Namespace):
         raise UsageError(str(exc)) from None
 
 
-def _load_model(args: argparse.Namespace):
-    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied."""
+def _load_model(args: argparse.Namespace, symmetric: bool = True):
+    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied;
+    ``symmetric``: refuse one-sided changes (every gait solve is over a half cycle)."""
     from .model import Model, ParameterError, load_parameters
+    from .model.variants import require_symmetric
 
     variant = _variant(args)
     try:
@@ -37,10 +39,12 @@ def _load_model(args: argparse.Namespace):
     except ParameterError as exc:
         raise UsageError(f"--params: {exc}") from None
     try:
-        model = Model(variant.apply(base))
+        params = variant.apply(base)
+        if symmetric:
+            require_symmetric(params, variant)
     except ParameterError as exc:
         raise UsageError(str(exc)) from None
-    return model
+    return Model(params)
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -53,7 +57,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
 
-    model = _load_model(args)
+    model = _load_model(args, symmetric=False)
     print(model.summary())
     t0 = time.perf_counter()
     st = standing_posture(model)

@@ -170,6 +170,23 @@ def apply_override(params: Parameters, o: Override) -> Parameters:
     return dataclasses.replace(params, **{head: table})
 
 
+def one_sided_muscles(params: Parameters) -> list[str]:
+    """Muscle groups whose right and left properties differ (the model is not symmetric)."""
+    by_name = {m.name: m for m in params.muscles}
+    return [g for g in MUSCLE_GROUPS if dataclasses.replace(by_name[f"{g}_r"], name="") != dataclasses.replace(by_name[f"{g}_l"], name="")]
+
+
+def require_symmetric(params: Parameters, variant: Variant) -> None:
+    """Half-cycle solves mirror one leg onto the other: refuse a model whose legs differ."""
+    groups = one_sided_muscles(params)
+    if groups:
+        entries = [o.path for o in variant.overrides if o.path.split(".")[1].endswith(("_r", "_l"))]
+        raise ParameterError(
+            f"--set {', '.join(entries) or groups[0]}: the legs differ ({', '.join(groups)}), but a half-cycle solve "
+            "mirrors one leg onto the other; change both legs (muscles.<group>.<field>)"
+        )
+
+
 def validate_named(params: Parameters, overrides: tuple[Override, ...]) -> None:
     """validate(), with the message led by the overrides that produced the bad value."""
     try:

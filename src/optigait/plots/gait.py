@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..analysis.metrics import gait_metrics
 from ..model import Model
 from ..problem.winter import winter_data
 from ..results import Solution
@@ -48,7 +49,7 @@ def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str =
             full = sol.full_cycle(model)
             ax.plot(_percent(full), full.column(col) / bw, label=name)
         ax.set_ylabel(label)
-    _status_panel(axes[2, 1], solutions)
+    _status_panel(axes[2, 1], model, solutions)
     for ax in axes.ravel()[:-1]:
         ax.set_xlim(0, 100)
         ax.set_xlabel("gait cycle (%)")
@@ -58,7 +59,7 @@ def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str =
     return fig
 
 
-def _status_panel(ax, solutions: dict[str, Solution]) -> None:
+def _status_panel(ax, model: Model, solutions: dict[str, Solution]) -> None:
     ax.axis("off")
     lines = []
     for name, sol in solutions.items():
@@ -67,6 +68,19 @@ def _status_panel(ax, solutions: dict[str, Solution]) -> None:
         lines.append(
             f"{name}: {state} ({m.get('status')}), objective {m.get('objective', float('nan')):.4g}, "
             f"{m.get('iterations')} it, T/2 = {sol.duration:.3f} s, {m.get('speed_m_s')} m/s"
+        )
+        try:
+            g = gait_metrics(model, sol)
+        except (ValueError, IndexError):  # no stance phase: nothing to say about the contact
+            continue
+        lines.append(
+            f"  contact: {g.contact_pattern}, foot {g.foot_angle_at_contact_deg:.1f} deg to the ground, flat after "
+            f"{g.contact_to_foot_flat_ms:.0f} ms; impact {g.impact_peak_grf_bw:.2f} BW at {g.impact_peak_time_ms:.0f} ms; "
+            f"TA {g.peak_tibialis_ant_activation_at_contact:.2f}"
+        )
+        lines.append(
+            f"  stance knee flexion {g.peak_stance_knee_flexion_deg:.1f} deg; trunk lean {g.trunk_lean_mean_deg:.1f} deg "
+            f"(range {g.trunk_lean_range_deg:.1f})"
         )
     ax.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=8, family="monospace", wrap=True)
 

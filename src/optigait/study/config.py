@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from ..model import Model, ParameterError, load_parameters
-from ..model.variants import BASELINE, Variant, variant_from_dict
+from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
 from ..pipeline import Settings, SettingsError
 from ..problem.costs import COST_FAMILY, TRACKING_EFFORT_WEIGHT, CostError, Effort, family_cost
 
@@ -93,7 +93,7 @@ class StudyConfig:
             if name == BASELINE or name in names[:i]:
                 raise StudyConfigError(f"variants[{i}].name: {name!r} is taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
             try:
-                self.variants[i].apply(load_parameters())
+                require_symmetric(self.variants[i].apply(load_parameters()), self.variants[i])
             except ParameterError as exc:
                 raise StudyConfigError(f"variants[{i}] ({name}): {str(exc).removeprefix('--set ')}") from None
 

@@ -8,7 +8,6 @@ top-level report.html with the section *What the finding depends on*.
 
 from __future__ import annotations
 
-import csv
 import html
 from pathlib import Path
 
@@ -18,7 +17,7 @@ from matplotlib.figure import Figure
 from ..atomic import atomic_file, write_text
 from .config import StudyConfig
 from .report import _img, _table, build_report
-from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2
+from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2, write_rows
 from .tasks import VARIANTS, variant_folder
 
 COLUMNS = (
@@ -62,13 +61,7 @@ def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[st
 
 
 def write_variants_csv(folder: Path, rows: list[dict]) -> Path:
-    path = Path(folder) / "variants.csv"
-    with atomic_file(path) as tmp, open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
-    return path
+    return write_rows(Path(folder) / "variants.csv", rows, COLUMNS)
 
 
 def dependence_figure(rows: list[dict], costs: tuple[str, ...]) -> Figure:

@@ -103,14 +103,18 @@ def kept(rows: list[dict]) -> dict[str, dict]:
     return {r["cost"]: r for r in rows if r["kept"]}
 
 
-def write_summary(folder: Path, rows: list[dict]) -> Path:
-    path = Path(folder) / "summary.csv"
+def write_rows(path: Path, rows: list[dict], columns: tuple[str, ...]) -> Path:
+    """A CSV of ``columns``, atomically; None becomes an empty cell."""
     with atomic_file(path) as tmp, open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w = csv.DictWriter(fh, fieldnames=columns)
         w.writeheader()
         for r in rows:
-            w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
-    return path
+            w.writerow({k: ("" if r[k] is None else r[k]) for k in columns})
+    return Path(path)
+
+
+def write_summary(folder: Path, rows: list[dict]) -> Path:
+    return write_rows(Path(folder) / "summary.csv", rows, COLUMNS)
 
 
 def table1() -> list[dict]:

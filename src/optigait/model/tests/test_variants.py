@@ -157,3 +157,14 @@ def test_cli_bad_override_is_one_line_exit_2_and_writes_nothing(tmp_path):
         lines = r.stderr.strip().splitlines()
         assert r.returncode == 2 and len(lines) == 1 and "joints.knee.phi_max" in lines[0], r.stderr
         assert not out.exists() and not (tmp_path / "cache").exists()
+
+
+def test_one_sided_changes_are_refused_for_half_cycle_solves_but_not_for_the_model(tmp_path):
+    env = dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache"))
+    r = subprocess.run([sys.executable, "-m", "optigait", "predict", "--set", "muscles.vasti_r.f_max=x0.5", "--out", str(tmp_path / "p")],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 2 and "muscles.vasti_r.f_max" in r.stderr and "legs differ" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "p").exists() and not (tmp_path / "cache").exists()
+    r = subprocess.run([sys.executable, "-m", "optigait", "model", "--no-isometric", "--set", "muscles.vasti_r.f_max=x0.5",
+                        "--out", str(tmp_path / "m")], capture_output=True, text=True, env=env)
+    assert r.returncode == 0 and (tmp_path / "m" / "standing.png").is_file()

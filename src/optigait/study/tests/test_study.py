@@ -139,6 +139,10 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
         ('costs = ["J2", "J11"]\n', "costs: the family does not define 'J11'"),
         ("nodes = 2\n", "nodes: must be a whole number >= 5"),
         ('guesses = ["J7"]\n', "guesses: 'J7' is not allowed"),
+        ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
+        ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
+        ('[[variants]]\nname = "a"\n[variants.set]\n"joints.knee.phi_max" = "0"\n', "variants[0]: joints.knee.phi_max: give a unit"),
+        ('[[variants]]\nname = "a"\nset = 3\n', "variants[0].set"),
     ],
 )
 def test_bad_study_files(tmp_path, text, words):
@@ -215,21 +219,3 @@ def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path):
     assert "What the finding depends on" in report and "knee-minus5" in report and "data:image/png;base64," in report
     assert (out / "figures" / "variants_dependence.png").stat().st_size > 1000
     assert (out / "variants" / "knee-minus5" / "report.html").is_file()
-
-
-@pytest.mark.parametrize(
-    "text, words",
-    [
-        ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
-        ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
-        ('[[variants]]\nname = "a"\n[variants.set]\n"joints.knee.phi_max" = "0"\n', "variants[0]: joints.knee.phi_max: give a unit"),
-        ('[[variants]]\nname = "a"\nset = 3\n', "variants[0].set"),
-    ],
-)
-def test_bad_variants_in_a_study_file(tmp_path, text, words):
-    cfg = tmp_path / "s.toml"
-    cfg.write_text(text)
-    out = tmp_path / "out"
-    r = study("--config", str(cfg), "--out", str(out))
-    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
-    assert not out.exists()
