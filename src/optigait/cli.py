@@ -191,14 +191,20 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from .results.mot import write_grf_mot, write_kinematics_mot
+    from .results.mot import write_external_loads, write_grf_mot, write_kinematics_mot
+    from .results.osim import write_osim
 
-    if not args.mot:
-        raise UsageError("--mot: choose an export format (allowed: --mot)")
+    if not (args.mot or args.osim):
+        raise UsageError("--mot: choose an export format (allowed: --mot, --osim)")
     model = _load_model(args.params)
     sol = _load_result(args.dir, model)
     folder = Path(args.dir)
-    for f in (write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")):
+    # the model is only useful with the motion it shows, so --osim writes the .mot files too
+    files = [write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")]
+    if args.osim:
+        speed = sol.meta.get("speed_m_s", (sol.states[-1, 0] - sol.states[0, 0]) / sol.duration)
+        files += [write_osim(model, folder / "gait2d.osim", speed, 2 * sol.duration), write_external_loads(folder / "gait2d_external_loads.xml")]
+    for f in files:
         print(f"wrote {f}")
     return 0
 
@@ -323,7 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),
         ("animate", cmd_animate, "GIF of the stick figure"),
-        ("export", cmd_export, "export a result folder (OpenSim .mot)"),
+        ("export", cmd_export, "export a result folder (OpenSim .mot, .osim)"),
         ("verify", cmd_verify, "check a result by forward simulation"),
     ):
         p = sub.add_parser(name, help=text)
@@ -333,6 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
         if name == "export":
             p.add_argument("--mot", action="store_true", help="OpenSim .mot files of kinematics and GRF")
+            p.add_argument("--osim", action="store_true", help="also the OpenSim model gait2d.osim and its ExternalLoads file")
         p.set_defaults(func=func)
     return parser
 

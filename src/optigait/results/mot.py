@@ -1,13 +1,17 @@
-"""OpenSim Storage (.mot) export of the full gait cycle: kinematics and ground reactions.
+"""OpenSim Storage (.mot) export of the full gait cycle: kinematics and ground reactions, and
+the ExternalLoads file that applies the ground reactions to the feet of ``gait2d.osim``.
 
-Kinematics: our coordinate names; translations in m, angles in degrees (inDegrees=yes).
-gait2d's signs match OpenSim's gait models (hip flexion +, knee flexion -, ankle dorsiflexion +).
-GRF: per foot force (vx, vy, vz) [N], centre of pressure (px, py, pz) [m] and free torque
-about the vertical [N m], in the column names OpenSim's ExternalLoads expect.
+Kinematics: columns are the coordinate names of ``gait2d.osim`` (which are ours), translations
+in m, angles in degrees with ``inDegrees=yes``: OpenSim converts a column to radians only when
+its label is a rotational coordinate of the model, so the names must match the model.
+gait2d's signs are kept (hip flexion +, knee flexion -, ankle dorsiflexion +).
+GRF: per foot force (vx, vy, vz) [N], centre of pressure (px, py, pz) [m] on the ground plane
+y = 0 and free torque [N m], in the column names OpenSim's ExternalLoads expect.
 """
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +19,10 @@ import numpy as np
 from ..atomic import atomic_file
 from ..model import Model
 from .solution import Solution
+
+# column prefixes per foot, as in OpenSim's examples; ExternalLoads refers to them
+GRF_PREFIX = {"r": "", "l": "1_"}
+MIN_COP_LOAD = 1.0  # N: below this vertical force the centre of pressure is undefined
 
 
 def _write_mot(path: Path, name: str, columns: list[str], data: np.ndarray, in_degrees: bool) -> Path:
@@ -34,24 +42,56 @@ def write_kinematics_mot(model: Model, sol: Solution, path: str | Path) -> Path:
     return _write_mot(Path(path), "optigait_kinematics", ["time"] + model.coordinate_names, np.column_stack([full.time, q]), True)
 
 
+def centre_of_pressure(model: Model, x: np.ndarray, side: str) -> float:
+    """x of the point on the ground (y = 0) where the foot's total force has the same moment
+    about Z as its ten element forces: px = (sum x_i fy_i - sum y_i fx_i) / Fy. Elements sit a
+    few mm below y = 0, so leaving out the fx term would misplace the moment by fx * depth."""
+    out = model.ground_reaction(x=x)
+    fx = np.asarray(out[f"fx_{side}"]).ravel()
+    fy = np.asarray(out[f"fy_{side}"]).ravel()
+    pts = np.asarray(model.kinematics(q=x[: model.nq])[f"contact_points_{side}"])
+    if fy.sum() < MIN_COP_LOAD:  # swing: no load to place, keep the point under the foot
+        return float(np.mean(pts[0]))
+    return float((pts[0] @ fy - pts[1] @ fx) / fy.sum())
+
+
 def write_grf_mot(model: Model, sol: Solution, path: str | Path) -> Path:
     full = sol.full_cycle(model)
     cols = ["time"]
     data = [full.time]
+    zero = np.zeros_like(full.time)
     for side in ("r", "l"):
-        fx = full.column(f"grf_x_{side}")
-        fy = full.column(f"grf_y_{side}")
-        px = np.zeros_like(fx)
-        for k in range(full.states.shape[0]):
-            out = model.ground_reaction(full.states[k])
-            fy_el = np.asarray(out[2 if side == "r" else 4]).ravel()
-            pts = np.asarray(model.kinematics(q=full.states[k, : model.nq])[f"contact_points_{side}"])
-            px[k] = float(fy_el @ pts[0] / fy_el.sum()) if fy_el.sum() > 1.0 else float(np.mean(pts[0]))
-        prefix = "ground_force" if side == "r" else "1_ground_force"
+        px = np.array([centre_of_pressure(model, x, side) for x in full.states])
+        prefix = f"{GRF_PREFIX[side]}ground_force"
         cols += [f"{prefix}_v{a}" for a in "xyz"] + [f"{prefix}_p{a}" for a in "xyz"]
-        data += [fx, fy, np.zeros_like(fx), px, np.zeros_like(fx), np.zeros_like(fx)]
+        data += [full.column(f"grf_x_{side}"), full.column(f"grf_y_{side}"), zero, px, zero, zero]
     for side in ("r", "l"):
-        prefix = "ground_torque" if side == "r" else "1_ground_torque"
-        cols += [f"{prefix}_{a}" for a in "xyz"]
-        data += [np.zeros_like(full.time)] * 3
+        cols += [f"{GRF_PREFIX[side]}ground_torque_{a}" for a in "xyz"]
+        data += [zero] * 3
     return _write_mot(Path(path), "optigait_grf", cols, np.column_stack(data), False)
+
+
+def write_external_loads(path: str | Path, grf_file: str = "grf.mot") -> Path:
+    """OpenSim ExternalLoads: each foot's force and point from ``grf_file`` (beside it),
+    expressed in ground, applied to foot_r / foot_l of gait2d.osim."""
+    doc = ET.Element("OpenSimDocument", Version="40600")
+    loads = ET.SubElement(doc, "ExternalLoads", name="gait2d_external_loads")
+    objects = ET.SubElement(loads, "objects")
+    for side in ("r", "l"):
+        ef = ET.SubElement(objects, "ExternalForce", name=f"grf_{side}")
+        prefix = GRF_PREFIX[side]
+        for tag, text in (
+            ("applied_to_body", f"foot_{side}"),
+            ("force_expressed_in_body", "ground"),
+            ("point_expressed_in_body", "ground"),
+            ("force_identifier", f"{prefix}ground_force_v"),
+            ("point_identifier", f"{prefix}ground_force_p"),
+            ("torque_identifier", f"{prefix}ground_torque_"),
+            ("data_source_name", grf_file),
+        ):
+            ET.SubElement(ef, tag).text = text
+    ET.SubElement(loads, "datafile").text = grf_file
+    ET.indent(doc, space="\t")
+    with atomic_file(path) as tmp:
+        ET.ElementTree(doc).write(tmp, encoding="UTF-8", xml_declaration=True)
+    return Path(path)
