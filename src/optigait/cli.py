@@ -137,15 +137,30 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
 
 
 def cmd_track(args: argparse.Namespace) -> int:
-    """Track Winter's normative data; the result is the default guess for predictions."""
+    """Track Winter's normative data, or the user's own with --data; the result of tracking
+    Winter's data is the default guess for predictions."""
     from .pipeline import track
 
     model = _load_model(args.params)
     settings = _settings(args)
     out = _out_folder(args.out)
     speed = args.speed if args.speed_given else None
-    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr)
+    data = _gait_data(args, model, speed) if args.data else None
+    if args.data is None and (args.map or args.cycle_duration is not None):
+        raise UsageError("--map/--cycle-duration: only with --data FILE")
+    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr, data=data)
     return _finish(model, sol, out, args)
+
+
+def _gait_data(args: argparse.Namespace, model, speed: float | None):
+    """The user's data, checked completely before any solve starts."""
+    from .problem.data_files import read_gait_data
+    from .problem.gait_data import GaitDataError
+
+    try:
+        return read_gait_data(args.data, model.params.body_weight, args.map, args.cycle_duration, speed)
+    except GaitDataError as exc:
+        raise UsageError(f"--data: {exc}") from None
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
@@ -306,7 +321,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("params", help="print the packaged parameter file")
     p.set_defaults(func=cmd_params)
 
-    p = sub.add_parser("track", help="track Winter's normative walking data")
+    p = sub.add_parser("track", help="track Winter's normative walking data, or your own (--data)")
+    p.add_argument("--data", nargs="+", metavar="FILE", help="gait data to track instead of Winter's: OpenSim .mot/.sto or CSV, one time column")
+    p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed")
+    p.add_argument("--cycle-duration", type=float, help="gait cycle duration [s] (default: the time the data span)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_track)
 

@@ -19,7 +19,8 @@ from . import __version__
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
 from .problem.gait import MAX_SPEED, GaitProblem
-from .problem.guess import resample, winter_guess
+from .problem.gait_data import GaitData
+from .problem.guess import data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .solve import SolveResult, solve
@@ -129,22 +130,27 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
 
 
 # ---------------------------------------------------------------------- tracking
-def tracking_settings(settings: Settings, speed: float | None) -> Settings:
-    """Tracking runs at Winter's speed and cycle time unless the user gives a speed, in
-    which case the duration is free."""
-    w = winter_data()
+def tracking_settings(settings: Settings, speed: float | None, data: GaitData | None = None) -> Settings:
+    """Tracking runs at the data's (default: Winter's) speed and cycle time unless the user
+    gives another speed, in which case the duration is free."""
+    w = data if data is not None else winter_data()
     if speed is None or abs(speed - w.speed) < 1e-12:
         half = w.cycle_duration / 2.0
         return dataclasses.replace(settings, speed=w.speed, duration_bounds=(half, half))
     return dataclasses.replace(settings, speed=speed)
 
 
-def track(model: Model, settings: Settings, speed: float | None = None, progress: TextIO | None = sys.stderr) -> Solution:
-    s = tracking_settings(settings, speed)
+def track(
+    model: Model, settings: Settings, speed: float | None = None, progress: TextIO | None = sys.stderr, data: GaitData | None = None
+) -> Solution:
+    """Track ``data`` (default: Winter's), starting from the data's mean kinematics."""
+    w = data if data is not None else winter_data()
+    s = tracking_settings(settings, speed, w)
     lo, hi = s.duration_bounds
-    duration = min(max(winter_data().cycle_duration / 2.0, lo), hi)
-    guess = winter_guess(model, s.nodes, s.speed, duration)
-    return solve_gait(model, tracking_cost(), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
+    duration = min(max(w.cycle_duration / 2.0, lo), hi)
+    guess = data_guess(model, s.nodes, s.speed, duration, w)
+    description = f"{w.source} mean kinematics"
+    return solve_gait(model, tracking_cost(w), s, guess, None, progress, "track ", description, kind="track")
 
 
 def cache_dir() -> Path:

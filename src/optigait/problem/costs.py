@@ -9,13 +9,14 @@ durations and the paper's Eq. 9 is literally one term:
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from ..model import Model
-from .winter import ANGLE_SIGNALS, GRF_SIGNALS, winter_data
+from .gait_data import ANGLE_SIGNALS, GRF_SIGNALS, TRACKED, GaitData
+from .winter import winter_data
 
 WEIGHTINGS = ("unit", "volume")
 
@@ -97,39 +98,43 @@ def family_cost(name: str) -> Effort:
 
 
 @dataclass
-class WinterTracking(CostTerm):
-    """Mean squared SD-normalised deviation from Winter's mean of hip, knee, ankle angles and
-    both GRF components, both legs (10 signals). Normalised time tau of the half cycle maps
-    to 50*tau % of the gait cycle; the left leg is Winter's left columns at the same percent."""
+class Tracking(CostTerm):
+    """Mean squared SD-normalised deviation from a data set's mean of hip, knee, ankle angles
+    and, where the data have them, both GRF components, both legs. Winter's data unless
+    ``data`` is given. Normalised time tau of the half cycle maps to 50*tau % of the gait
+    cycle; the left leg is the data's left columns at the same percent."""
 
+    data: GaitData = field(default_factory=winter_data)
     weight: float = 1.0
     name: str = "tracking"
 
-    SIGNALS = tuple(f"{s}_{side}" for side in ("r", "l") for s in ANGLE_SIGNALS + GRF_SIGNALS)
+    @property
+    def signals(self) -> tuple[str, ...]:
+        return self.data.signals
 
     @property
     def n_parameters(self) -> int:
-        return 2 * len(self.SIGNALS)
+        return 2 * len(self.signals)
 
     def parameters(self, tau: np.ndarray) -> np.ndarray:
-        w = winter_data()
         pct = 50.0 * np.asarray(tau)
-        means = [w.at(s, pct) for s in self.SIGNALS]
-        sds = [w.at(s, pct, sd=True) for s in self.SIGNALS]
+        means = [self.data.at(s, pct) for s in self.signals]
+        sds = [self.data.at(s, pct, sd=True) for s in self.signals]
         return np.vstack(means + sds)
 
     def stage(self, model: Model, x, u, p):
-        sim = simulated_signals(model, x)
-        n = len(self.SIGNALS)
+        index = [TRACKED.index(s) for s in self.signals]
+        sim = simulated_signals(model, x)[index]
+        n = len(self.signals)
         dev = (sim - p[:n]) / p[n:]
         return ca.sumsqr(dev) / n
 
     def describe(self) -> dict:
-        return {"name": self.name, "weight": self.weight, "type": "winter_tracking", "signals": list(self.SIGNALS)}
+        return {"name": self.name, "weight": self.weight, "type": "tracking", "data": self.data.source, "signals": list(self.signals)}
 
 
 def simulated_signals(model: Model, x):
-    """The tracked signals of the model in WinterTracking.SIGNALS order (rad, body weights)."""
+    """All trackable signals of the model in gait_data.TRACKED order (rad, body weights)."""
     grf = model.ground_reaction(x)[0] / model.params.body_weight
     names = model.coordinate_names
     out = []
@@ -139,6 +144,8 @@ def simulated_signals(model: Model, x):
     return ca.vertcat(*out)
 
 
-def tracking_cost(effort_weight: float = 0.1) -> list[CostTerm]:
-    """The tracking problem's objective: Winter tracking plus a small p = 2 effort term."""
-    return [WinterTracking(), Effort(exponent=2.0, weighting="unit", weight=effort_weight, name="effort")]
+def tracking_cost(data: GaitData | None = None, effort_weight: float = 0.1) -> list[CostTerm]:
+    """The tracking problem's objective: tracking (Winter's data by default) plus a small
+    p = 2 effort term."""
+    term = Tracking() if data is None else Tracking(data=data)
+    return [term, Effort(exponent=2.0, weighting="unit", weight=effort_weight, name="effort")]

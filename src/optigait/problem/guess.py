@@ -1,4 +1,5 @@
-"""Initial guesses: Winter's kinematics for tracking, earlier results for prediction."""
+"""Initial guesses: the tracked data's kinematics (Winter's by default) for tracking, earlier
+results for prediction."""
 
 from __future__ import annotations
 
@@ -7,17 +8,21 @@ import numpy as np
 from ..model import Model
 from ..model.statics import IsometricSolver
 from ..transcription import Trajectory
+from .gait_data import GaitData
 from .winter import winter_data
 
 PENETRATION_GUESS = 0.008  # m, about what ten elements need to carry body weight
 
 
-def winter_guess(model: Model, nodes: int, speed: float, duration: float, activation: float = 0.05) -> Trajectory:
-    """States on nodes + 1 points of the half cycle from Winter's mean joint angles: trunk
+def data_guess(
+    model: Model, nodes: int, speed: float, duration: float, data: GaitData | None = None, activation: float = 0.05
+) -> Trajectory:
+    """States on nodes + 1 points of the half cycle from the data's (default: Winter's) mean
+    joint angles: trunk
     upright, hip height such that the lowest sole element is PENETRATION_GUESS deep,
     velocities by periodic central differences, CE lengths in isometric balance at
     ``activation``; controls equal to that activation."""
-    w = winter_data()
+    w = data if data is not None else winter_data()
     tau = np.linspace(0.0, 1.0, nodes + 1)
     names = model.coordinate_names
     q = np.zeros((nodes + 1, model.nq))

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import csv
 import io
-from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 
 import numpy as np
+
+from .gait_data import GaitData
 
 # scalars stored in the same source file (see the CSV header)
 WINTER_CYCLE_DURATION_S = 1.1396
@@ -27,28 +28,10 @@ SIGNALS = {
     "grf_x": "GRF_x",
     "grf_y": "GRF_y",
 }
-ANGLE_SIGNALS = ("hip", "knee", "ankle")
-GRF_SIGNALS = ("grf_x", "grf_y")
-
-
-@dataclass(frozen=True)
-class WinterData:
-    percent: np.ndarray  # (50,) percent of the gait cycle
-    mean: dict[str, np.ndarray]  # "hip_r", ..., "grf_y_l" -> (50,)
-    sd: dict[str, np.ndarray]
-    cycle_duration: float = WINTER_CYCLE_DURATION_S
-    speed: float = WINTER_SPEED_M_S
-
-    def at(self, name: str, percent, sd: bool = False) -> np.ndarray:
-        """Periodic linear interpolation at percent of the gait cycle (any real numbers)."""
-        table = self.sd if sd else self.mean
-        xp = np.concatenate([self.percent, [100.0]])
-        fp = np.concatenate([table[name], table[name][:1]])
-        return np.interp(np.mod(np.asarray(percent, dtype=float), 100.0), xp, fp)
 
 
 @lru_cache(maxsize=1)
-def winter_data() -> WinterData:
+def winter_data() -> GaitData:
     text = resources.files("optigait.problem").joinpath("data", "winter1991_normal_walking.csv").read_text()
     rows = list(csv.DictReader(io.StringIO("\n".join(l for l in text.splitlines() if not l.startswith("#")))))
     percent = np.array([float(r["percent_gait_cycle"]) for r in rows])
@@ -57,4 +40,4 @@ def winter_data() -> WinterData:
         for side in ("r", "l"):
             mean[f"{ours}_{side}"] = np.array([float(r[f"{stem}_{side}_mean"]) for r in rows])
             sd[f"{ours}_{side}"] = np.array([float(r[f"{stem}_{side}_sd"]) for r in rows])
-    return WinterData(percent=percent, mean=mean, sd=sd)
+    return GaitData(percent, mean, sd, WINTER_CYCLE_DURATION_S, WINTER_SPEED_M_S, source="Winter")

@@ -7,17 +7,17 @@ import pytest
 
 from optigait.analysis.metrics import gait_metrics, speed_violation, symmetry_violation
 from optigait.analysis.verify import verify
-from optigait.problem.costs import WinterTracking, simulated_signals
+from optigait.problem.costs import Tracking, simulated_signals
 from optigait.results import load_solution
 
 
 def test_tracking_converges_within_one_sd_of_winter(model, solved):
     sol = load_solution(solved["track"], model)
     assert sol.converged and sol.meta["status"] == "Solve_Succeeded"
-    term = WinterTracking()
+    term = Tracking()
     tau = sol.time / sol.duration
     ref = term.parameters(tau)
-    n = len(term.SIGNALS)
+    n = len(term.signals)
     z = []
     for k in range(sol.nodes + 1):
         sim = np.asarray(simulated_signals(model, sol.states[k])).ravel()

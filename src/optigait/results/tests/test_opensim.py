@@ -16,7 +16,7 @@ import pytest
 from optigait.model import Model
 from optigait.model.skeleton import Skeleton
 from optigait.problem import bounds
-from optigait.problem.guess import winter_guess
+from optigait.problem.guess import data_guess
 from optigait.results import Solution
 from optigait.results.mot import MIN_COP_LOAD, centre_of_pressure, write_external_loads, write_grf_mot, write_kinematics_mot
 from optigait.results.osim import write_osim
@@ -39,7 +39,7 @@ def exported(model, tmp_path_factory):
     """Winter's mean kinematics as a result (20 nodes, no solve): a full range of gait poses,
     lowered 1 cm so that the lowest sole point is 18 mm deep and stance forces reach body
     weight size."""
-    g = winter_guess(model, 20, SPEED, HALF_CYCLE)
+    g = data_guess(model, 20, SPEED, HALF_CYCLE)
     g.x[:, 1] -= 0.01
     grf = np.array([np.asarray(model.ground_reaction(x)[0]).ravel() for x in g.x])
     sol = Solution(np.linspace(0.0, HALF_CYCLE, 21), g.x, np.vstack([g.u[-1:], g.u]), grf, model.state_names, model.control_names, {})

@@ -1,0 +1,157 @@
+"""A user's gait data as a tracking target: OpenSim .mot/.sto files or CSV, read into GaitData.
+
+Columns are found by our names (``hip_r``, ..., ``grf_y_l``, ``trunk_x``), by OpenSim's
+coordinate paths (``/jointset/hip_r/hip_r/value``), by the column names of optigait's own
+``grf.mot`` (``ground_force_vx``, ``1_ground_force_vy``, ...), or through a ``[map]`` table of
+a TOML file: ``hip_flexion_r = "hip_r"``, ``knee_angle_r = "-knee_r"`` (a leading minus flips
+the sign: OpenSim's usual knee angle is positive in flexion, ours negative). SD columns are
+``<signal>_sd`` after mapping, in the signal's unit.
+
+Units: angles in degrees or radians as the .mot/.sto header says (``inDegrees``); CSV angles
+in radians unless the TOML's ``[data] angles = "deg"``. Ground reaction forces in N, divided by
+the model's body weight. The cycle starts at the first row (right heel strike) and lasts
+``cycle_duration`` (s; default: the time the data span); the speed comes from ``trunk_x`` over
+that cycle unless given.
+"""
+
+from __future__ import annotations
+
+import csv
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from .gait import MAX_SPEED
+from .gait_data import OPTIONAL, REQUIRED, GaitData, GaitDataError
+
+DEFAULT_SD = {"angle": np.radians(5.0), "grf": 0.05}  # rad, body weights: Winter's typical SDs
+OWN_GRF_COLUMNS = {"ground_force_vx": "grf_x_r", "ground_force_vy": "grf_y_r", "1_ground_force_vx": "grf_x_l", "1_ground_force_vy": "grf_y_l"}
+ANGLE_UNITS = ("deg", "rad")
+MIN_SAMPLES = 10  # per gait cycle: fewer cannot describe a gait
+
+
+def _read_table(path: Path, csv_degrees: bool) -> tuple[list[str], np.ndarray, bool]:
+    """Column labels, rows, and whether angles are in degrees."""
+    if not path.is_file():
+        raise GaitDataError(f"{path}: not found")
+    lines = path.read_text().splitlines()
+    degrees = csv_degrees
+    if path.suffix.lower() in (".mot", ".sto"):
+        try:
+            end = next(i for i, l in enumerate(lines) if l.strip().lower() == "endheader")
+        except StopIteration:
+            raise GaitDataError(f"{path}: no 'endheader' line (not an OpenSim .mot/.sto file)") from None
+        pairs = [line.partition("=") for line in lines[:end] if "=" in line]
+        flags = {k.strip().lower(): v.strip().lower() for k, _, v in pairs}
+        if flags.get("indegrees") not in ("yes", "no"):
+            raise GaitDataError(f"{path}: header needs inDegrees=yes or inDegrees=no")
+        degrees = flags["indegrees"] == "yes"
+        rows = [l.split("\t") if "\t" in l else l.split() for l in lines[end + 1 :] if l.strip()]
+    else:
+        rows = [r for r in csv.reader(lines) if r]
+    if len(rows) < 2:
+        raise GaitDataError(f"{path}: no data rows")
+    labels = [c.strip() for c in rows[0]]
+    try:
+        data = np.array([[float(v) for v in r] for r in rows[1:]])
+    except ValueError as exc:
+        raise GaitDataError(f"{path}: a value is not a number ({exc})") from None
+    if data.ndim != 2 or data.shape[1] != len(labels) or not np.all(np.isfinite(data)):
+        raise GaitDataError(f"{path}: rows of unequal length or non-finite values")
+    return labels, data, degrees
+
+
+def _our_name(label: str, mapping: dict[str, str]) -> tuple[str, float]:
+    """Our signal name for a column label and the sign to apply."""
+    if label in mapping:
+        target = mapping[label]
+    elif label.startswith("/jointset/") and label.endswith("/value"):
+        target = label.split("/")[-2]  # OpenSim 4 state path of a coordinate
+    else:
+        target = OWN_GRF_COLUMNS.get(label, label)
+    return (target[1:], -1.0) if target.startswith("-") else (target, 1.0)
+
+
+def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
+    if map_file is None:
+        return {}, {}
+    path = Path(map_file)
+    try:
+        doc = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise GaitDataError(f"{path}: not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise GaitDataError(f"{path}: not valid TOML ({exc})") from None
+    mapping, opts = doc.get("map", {}), doc.get("data", {})
+    if not all(isinstance(v, str) for v in mapping.values()):
+        raise GaitDataError(f"{path}: [map] values must be our signal names as strings, e.g. hip_flexion_r = \"hip_r\"")
+    unknown = set(opts) - {"angles", "cycle_duration", "speed"}
+    if unknown:
+        raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: angles, cycle_duration, speed)")
+    if opts.get("angles", "rad") not in ANGLE_UNITS:
+        raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}, got {opts['angles']!r}")
+    return mapping, opts
+
+
+def read_gait_data(
+    files: list[str | Path],
+    body_weight: float,
+    map_file: str | Path | None = None,
+    cycle_duration: float | None = None,
+    speed: float | None = None,
+) -> GaitData:
+    """Read one or more files sharing one time column (e.g. kinematics.mot and grf.mot).
+    ``cycle_duration`` and ``speed`` override the TOML's ``[data]`` and the data."""
+    mapping, opts = _options(map_file)
+    columns: dict[str, np.ndarray] = {}
+    time = None
+    for f in files:
+        labels, data, degrees = _read_table(Path(f), opts.get("angles") == "deg")
+        if "time" not in labels:
+            raise GaitDataError(f"{f}: missing column 'time'")
+        t = data[:, labels.index("time")]
+        if np.any(np.diff(t) <= 0):
+            k = int(np.argmax(np.diff(t) <= 0))
+            raise GaitDataError(f"{f}: time is not increasing (row {k + 2}: {t[k + 1]:g} s after {t[k]:g} s)")
+        if time is not None and (len(t) != len(time) or not np.allclose(t, time, rtol=0, atol=1e-9)):
+            raise GaitDataError(f"{f}: its time column differs from that of {files[0]}")
+        time = t
+        for i, label in enumerate(labels):
+            name, sign = _our_name(label, mapping)
+            stem = name[:-3] if name.endswith("_sd") else name
+            if stem in REQUIRED + OPTIONAL + ("trunk_x",):
+                scale = np.pi / 180.0 if degrees and stem in REQUIRED else 1.0
+                scale /= body_weight if stem in OPTIONAL else 1.0
+                columns[name] = data[:, i] * scale * (1.0 if name.endswith("_sd") else sign)
+    where = ", ".join(str(f) for f in files)
+    missing = [s for s in REQUIRED if s not in columns]
+    if missing:
+        raise GaitDataError(f"{where}: missing column(s) {', '.join(missing)} (or map them in a [map] table)")
+    span = float(time[-1] - time[0])
+    duration = cycle_duration if cycle_duration is not None else opts.get("cycle_duration", span)
+    if not (isinstance(duration, (int, float)) and duration > 0):
+        raise GaitDataError(f"cycle duration: must be a number > 0 s, got {duration!r}")
+    inside = time < time[0] + duration - 1e-9  # the sample at 100 % is the next cycle's 0 %
+    if span < duration - 1e-9 or np.count_nonzero(inside) < MIN_SAMPLES:
+        raise GaitDataError(
+            f"{where}: fewer than one gait cycle ({span:g} s and {np.count_nonzero(inside)} samples; "
+            f"a cycle is {duration:g} s with at least {MIN_SAMPLES} samples)"
+        )
+    percent = 100.0 * (time[inside] - time[0]) / duration
+    speed = speed if speed is not None else opts.get("speed")
+    if speed is None:
+        if "trunk_x" not in columns:
+            raise GaitDataError(f"{where}: no trunk_x column to take the speed from; give the speed (--speed)")
+        speed = float(np.interp(time[0] + duration, time, columns["trunk_x"]) - columns["trunk_x"][0]) / duration
+    if not (isinstance(speed, (int, float)) and 0.0 < speed <= MAX_SPEED):
+        raise GaitDataError(f"{where}: speed must be in (0, {MAX_SPEED:g}] m/s, got {speed!r} (from trunk_x, [data] or --speed)")
+    mean, sd = {}, {}
+    for s in REQUIRED + OPTIONAL:
+        if s in columns:
+            mean[s] = columns[s][inside]
+            default = DEFAULT_SD["angle" if s in REQUIRED else "grf"]
+            sd[s] = columns[f"{s}_sd"][inside] if f"{s}_sd" in columns else np.full(len(percent), default)
+            if np.any(sd[s] <= 0):
+                raise GaitDataError(f"{where}: column {s}_sd: SDs must be > 0")
+    return GaitData(percent, mean, sd, float(duration), float(speed), source=where)
