@@ -113,7 +113,7 @@ def read_gait_data(
         t = data[:, labels.index("time")]
         if np.any(np.diff(t) <= 0):
             k = int(np.argmax(np.diff(t) <= 0))
-            raise GaitDataError(f"{f}: time is not increasing (row {k + 2}: {t[k + 1]:g} s after {t[k]:g} s)")
+            raise GaitDataError(f"{f}: time is not increasing (data row {k + 2}: {t[k + 1]:g} s after {t[k]:g} s)")
         if time is not None and (len(t) != len(time) or not np.allclose(t, time, rtol=0, atol=1e-9)):
             raise GaitDataError(f"{f}: its time column differs from that of {files[0]}")
         time = t

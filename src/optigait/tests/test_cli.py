@@ -116,3 +116,25 @@ def test_non_converged_solve_is_marked_everywhere(tmp_path, solved):
     assert meta["converged"] is False and meta["status"] == "Maximum_Iterations_Exceeded"
     assert json.loads((out / "solution.json").read_text())["converged"] is False
     assert "NOT CONVERGED" in r.stderr
+
+
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        (lambda c: c.pop("hip_r"), "missing column(s) hip_r"),
+        (lambda c: c["time"].__setitem__(3, 0.0), "time is not increasing"),
+        (lambda c: [c.__setitem__(k, v[:4]) for k, v in list(c.items())], "fewer than one gait cycle"),
+    ],
+)
+def test_bad_tracking_data_is_one_line_before_any_solve(tmp_path, change, words):
+    from optigait.problem.tests.test_data_files import _cycle, write_mot
+
+    cols = _cycle()
+    change(cols)
+    data = write_mot(tmp_path / "walk.mot", cols, True)
+    out = tmp_path / "out"
+    r = run("track", "--data", str(data), "--out", str(out))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("optigait track: error: --data:") and words in lines[0]
+    assert not out.exists()

@@ -1,0 +1,39 @@
+"""Round trip through OpenSim files: the tracking solution exported to .mot, tracked again
+with ``track --data`` on a coarse mesh, gives back its joint angles."""
+
+import json
+import shutil
+
+import numpy as np
+
+from optigait.problem.winter import winter_data
+from optigait.results import load_solution
+
+from .test_cli import run
+
+NODES = 20  # coarse: one small solve; the data come from the 50-node tracking solution
+
+
+def test_exported_gait_tracked_from_mot_files_recovers_its_joint_angles(tmp_path, model, solved):
+    src = shutil.copytree(solved["track"], tmp_path / "source")
+    original = load_solution(src, model)
+    r = run("export", str(src), "--osim")
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "again"
+    r = run("track", "--data", str(src / "kinematics.mot"), str(src / "grf.mot"), "--nodes", str(NODES),
+            "--out", str(out), "--quiet", "--no-figures", "--json")
+    assert r.returncode == 0, r.stderr
+    meta = json.loads(r.stdout)
+    assert abs(meta["speed_m_s"] - original.meta["speed_m_s"]) < 1e-6  # taken from trunk_x
+    again = load_solution(out, model)
+    assert abs(again.duration - original.duration) < 1e-9
+    w = winter_data()
+    z = []
+    for name in model.joint_names:
+        truth = np.interp(again.time, original.time, original.column(name))
+        z.append((again.column(name) - truth) / w.at(name, 50.0 * again.time / again.duration, sd=True))
+    z = np.array(z)
+    # measured 2026-12-14: RMS 0.13 SD, worst sample 0.40 SD (ankle_r); a degree/radian or
+    # sign mix-up gives several SD, a half-cycle shift about one
+    assert np.sqrt(np.mean(z**2)) < 0.2
+    assert np.max(np.abs(z)) < 0.5
