@@ -49,7 +49,8 @@ def exported(model, tmp_path_factory):
     write_grf_mot(model, sol, folder / "grf.mot")
     write_external_loads(folder / "gait2d_external_loads.xml")
     out = folder / "probe.json"
-    r = subprocess.run([sys.executable, str(PROBE), str(folder), str(out)], capture_output=True, text=True)
+    # cwd: OpenSim writes opensim.log into the working directory
+    r = subprocess.run([sys.executable, str(PROBE), str(folder), str(out)], capture_output=True, text=True, cwd=folder)
     assert r.returncode == 0, r.stderr[-2000:]
     return sol.full_cycle(model), json.loads(out.read_text())
 
