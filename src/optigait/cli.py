@@ -163,15 +163,30 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
 
 
 def cmd_track(args: argparse.Namespace) -> int:
-    """Track Winter's normative data; the result is the default guess for predictions."""
+    """Track Winter's normative data, or the user's own with --data; the result of tracking
+    Winter's data is the default guess for predictions."""
     from .pipeline import track
 
     model = _load_model(args)
     settings = _settings(args)
     out = _out_folder(args.out)
     speed = args.speed if args.speed_given else None
-    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr)
+    data = _gait_data(args, model, speed) if args.data else None
+    if args.data is None and (args.map or args.cycle_duration is not None):
+        raise UsageError("--map/--cycle-duration: only with --data FILE")
+    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr, data=data)
     return _finish(model, sol, out, args)
+
+
+def _gait_data(args: argparse.Namespace, model, speed: float | None):
+    """The user's data, checked completely before any solve starts."""
+    from .problem.data_files import read_gait_data
+    from .problem.gait_data import GaitDataError
+
+    try:
+        return read_gait_data(args.data, model.params.body_weight, args.map, args.cycle_duration, speed)
+    except GaitDataError as exc:
+        raise UsageError(f"--data: {exc}") from None
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
@@ -230,14 +245,20 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from .results.mot import write_grf_mot, write_kinematics_mot
+    from .results.mot import write_external_loads, write_grf_mot, write_kinematics_mot
+    from .results.osim import write_osim
 
-    if not args.mot:
-        raise UsageError("--mot: choose an export format (allowed: --mot)")
+    if not (args.mot or args.osim):
+        raise UsageError("--mot: choose an export format (allowed: --mot, --osim)")
     model = _load_model(args)
     sol = _load_result(args.dir, model)
     folder = Path(args.dir)
-    for f in (write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")):
+    # the model is only useful with the motion it shows, so --osim writes the .mot files too
+    files = [write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")]
+    if args.osim:
+        speed = sol.meta.get("speed_m_s", (sol.states[-1, 0] - sol.states[0, 0]) / sol.duration)
+        files += [write_osim(model, folder / "gait2d.osim", speed, 2 * sol.duration), write_external_loads(folder / "gait2d_external_loads.xml")]
+    for f in files:
         print(f"wrote {f}")
     return 0
 
@@ -365,7 +386,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("params", help="print the packaged parameter file")
     p.set_defaults(func=cmd_params)
 
-    p = sub.add_parser("track", help="track Winter's normative walking data")
+    p = sub.add_parser("track", help="track Winter's normative walking data, or your own (--data)")
+    p.add_argument("--data", nargs="+", metavar="FILE", help="gait data to track instead of Winter's: OpenSim .mot/.sto or CSV, one time column")
+    p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed")
+    p.add_argument("--cycle-duration", type=float, help="gait cycle duration [s] (default: the time the data span)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_track)
 
@@ -389,7 +413,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),
         ("animate", cmd_animate, "GIF of the stick figure"),
-        ("export", cmd_export, "export a result folder (OpenSim .mot)"),
+        ("export", cmd_export, "export a result folder (OpenSim .mot, .osim)"),
         ("verify", cmd_verify, "check a result by forward simulation"),
     ):
         p = sub.add_parser(name, help=text)
@@ -399,6 +423,7 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
         if name == "export":
             p.add_argument("--mot", action="store_true", help="OpenSim .mot files of kinematics and GRF")
+            p.add_argument("--osim", action="store_true", help="also the OpenSim model gait2d.osim and its ExternalLoads file")
         p.set_defaults(func=func)
     return parser
 

@@ -5,18 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import Model
-from ..problem.costs import WinterTracking, simulated_signals
+from ..problem.costs import Tracking, simulated_signals
+from ..problem.gait_data import TRACKED
 from ..results import Solution
 
 
 def tracking_z_scores(model: Model, sol: Solution) -> dict[str, np.ndarray]:
     """(simulated - Winter mean) / Winter SD at every node, per tracked signal."""
-    term = WinterTracking()
+    term = Tracking()
     ref = term.parameters(sol.time / sol.duration)
-    n = len(term.SIGNALS)
-    sim = np.array([np.asarray(simulated_signals(model, x)).ravel() for x in sol.states])
+    n = len(term.signals)
+    index = [TRACKED.index(s) for s in term.signals]
+    sim = np.array([np.asarray(simulated_signals(model, x)).ravel()[index] for x in sol.states])
     z = (sim - ref[:n].T) / ref[n:].T
-    return {name: z[:, i] for i, name in enumerate(term.SIGNALS)}
+    return {name: z[:, i] for i, name in enumerate(term.signals)}
 
 
 def tracking_summary(model: Model, sol: Solution) -> dict[str, float]:
