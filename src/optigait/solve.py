@@ -173,11 +173,18 @@ class _Pass:
     obj_scaling_factor: float
 
 
-def _ipopt_pass(transcription: Transcription, w0, opts: dict, progress, label: str, warm: tuple | None = None) -> _Pass:
+# the derivative functions IPOPT's interface generates (most of the build time); a restart of
+# the same NLP with other IPOPT options reuses them instead of differentiating again
+DERIVATIVES = {"grad_f": "nlp_grad_f", "jac_g": "nlp_jac_g", "hess_lag": "nlp_hess_l"}
+
+
+def _ipopt_pass(
+    transcription: Transcription, w0, opts: dict, progress, label: str, warm: tuple | None = None, derivatives: dict | None = None
+) -> tuple[_Pass, dict]:
     t0 = time.perf_counter()
     callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
-    solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
+    solver = ca.nlpsol("gait", "ipopt", transcription.nlp, {**solver_opts, **(derivatives or {})})
     build = time.perf_counter() - t0
     args = {"x0": w0, "p": transcription.parameters, "lbx": transcription.lbx, "ubx": transcription.ubx, "lbg": transcription.lbg, "ubg": transcription.ubg}
     if warm is not None:
@@ -193,6 +200,7 @@ def _ipopt_pass(transcription: Transcription, w0, opts: dict, progress, label: s
         raise KeyboardInterrupt
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
+    derivatives = derivatives or {key: solver.get_function(name) for key, name in DERIVATIVES.items()}
     return _Pass(
         w=np.asarray(sol["x"]).ravel(),
         lam_x=np.asarray(sol["lam_x"]).ravel(),
@@ -204,7 +212,7 @@ def _ipopt_pass(transcription: Transcription, w0, opts: dict, progress, label: s
         solve_time_s=solve_time,
         build_time_s=build,
         obj_scaling_factor=float(opts["obj_scaling_factor"]),
-    )
+    ), derivatives
 
 
 def solve(
@@ -229,13 +237,15 @@ def solve(
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
     if "obj_scaling_factor" not in opts:
         opts["obj_scaling_factor"] = objective_scale(transcription, w0)
-    passes = [_ipopt_pass(transcription, w0, opts, progress, label)]
+    first, derivatives = _ipopt_pass(transcription, w0, opts, progress, label)
+    passes = [first]
     change = float("nan")
     while objective_rtol is not None and passes[-1].success and len(passes) <= MAX_RESTARTS:
         last = passes[-1]
         scale = 1.0 / abs(last.f) if np.isfinite(last.f) and abs(last.f) > 1e-300 else 1.0
         restart_opts = {**opts, **WARM_START, "obj_scaling_factor": scale}
-        passes.append(_ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", (last.lam_x, last.lam_g)))
+        warm = (last.lam_x, last.lam_g)
+        passes.append(_ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", warm, derivatives)[0])
         change = abs(passes[-1].f - last.f) / max(abs(last.f), 1e-300)
         if passes[-1].success and change < objective_rtol:
             break
