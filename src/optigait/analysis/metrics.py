@@ -128,9 +128,8 @@ def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list
 
 def symmetry_violation(model: Model, sol: Solution) -> float:
     """max |x(T) - mirror(x(0)) - [speed T, 0, ...]| recomputed from the saved states."""
-    adv = np.zeros(model.nx)
-    adv[0] = sol.meta["speed_m_s"] * sol.duration
-    return float(np.max(np.abs(sol.states[-1] - model.mirror_state(sol.states[0]) - adv)))
+    later = model.half_cycle_later(sol.states[0], sol.meta["speed_m_s"] * sol.duration)
+    return float(np.max(np.abs(sol.states[-1] - later)))
 
 
 def speed_violation(sol: Solution) -> float:

@@ -92,15 +92,22 @@ class Model:
 
     @cached_property
     def control_mirror(self) -> np.ndarray:
-        m = self.n_muscles // 2
-        return _permutation(list(range(m, 2 * m)) + list(range(m)))
+        names = self.control_names
+        return _permutation([names.index(_other_side(n)) for n in names])
 
     def _mirror_index_states(self) -> list[int]:
-        q_idx = [0, 1, 2, 6, 7, 8, 3, 4, 5]
-        m = self.n_muscles // 2
-        mus_idx = list(range(m, 2 * m)) + list(range(m))
-        n = self.nq
-        return q_idx + [n + i for i in q_idx] + [2 * n + i for i in mus_idx] + [2 * n + 2 * m + i for i in mus_idx]
+        names = self.state_names
+        return [names.index(_other_side(n)) for n in names]
+
+    def half_cycle_later(self, x, distance):
+        """The state half a gait cycle later by bilateral symmetry: legs swapped, the body
+        ``distance`` [m] further forward. ``x``: a CasADi column, a NumPy state, or NumPy
+        states in rows; ``distance`` may be symbolic (speed * T)."""
+        forward = np.zeros(self.nx)
+        forward[self.state_names.index("trunk_x")] = 1.0
+        if isinstance(x, (ca.SX, ca.MX)):
+            return ca.mtimes(ca.DM(self.state_mirror), x) + ca.DM(forward) * distance
+        return np.asarray(x, dtype=float) @ self.state_mirror.T + forward * distance
 
     # ----------------------------------------------------------------- expressions
     def _build(self) -> None:
@@ -214,6 +221,14 @@ class Model:
             f"Jacobian functions {jac.n_out()} outputs",
         ]
         return "\n".join(lines)
+
+
+def _other_side(name: str) -> str:
+    """The name of the same quantity on the other leg (hip_r_dot -> hip_l_dot); side-less
+    names (trunk_x) are their own mirror."""
+    parts = name.split("_")
+    swap = {"r": "l", "l": "r"}
+    return "_".join(swap.get(p, p) if i > 0 else p for i, p in enumerate(parts))
 
 
 def _permutation(index: list[int]) -> np.ndarray:

@@ -13,25 +13,30 @@ TRUNK_X_DOT = (-1.0, 5.0)  # m/s
 TRUNK_Y_DOT = (-3.0, 3.0)  # m/s
 ANGULAR_SPEED = 30.0  # rad/s, every angle
 LCE = (0.05, 2.0)  # Lceopt
+TRANSLATION_SPEEDS = ("trunk_x_dot", "trunk_y_dot")
 
 
 def state_bounds(model: Model, speed: float, duration_ub: float) -> tuple[np.ndarray, np.ndarray]:
-    sl = model.slices()
+    names = model.state_names
     lo = np.zeros(model.nx)
     hi = np.zeros(model.nx)
-    lo[0], hi[0] = -1.0, 1.0 + speed * duration_ub
-    lo[1], hi[1] = TRUNK_Y
-    lo[2], hi[2] = TRUNK_ANGLE
-    joints = model.params.joints
-    for i, name in enumerate(model.joint_names):
-        j = joints[name.rsplit("_", 1)[0]]
-        lo[3 + i], hi[3 + i] = j.phi_min, j.phi_max
-    qd = sl["qdot"]
-    lo[qd], hi[qd] = -ANGULAR_SPEED, ANGULAR_SPEED
-    lo[qd.start], hi[qd.start] = TRUNK_X_DOT
-    lo[qd.start + 1], hi[qd.start + 1] = TRUNK_Y_DOT
-    lo[sl["lce"]], hi[sl["lce"]] = LCE
-    lo[sl["a"]], hi[sl["a"]] = 0.0, 1.0
+
+    def bound(name: str, limits: tuple[float, float]) -> None:
+        lo[names.index(name)], hi[names.index(name)] = limits
+
+    bound("trunk_x", (-1.0, 1.0 + speed * duration_ub))
+    bound("trunk_y", TRUNK_Y)
+    bound("trunk_angle", TRUNK_ANGLE)
+    for joint in model.joint_names:
+        j = model.params.joints[joint.rsplit("_", 1)[0]]
+        bound(joint, (j.phi_min, j.phi_max))
+    for c in model.coordinate_names:
+        bound(f"{c}_dot", (-ANGULAR_SPEED, ANGULAR_SPEED))
+    bound("trunk_x_dot", TRUNK_X_DOT)
+    bound("trunk_y_dot", TRUNK_Y_DOT)
+    for muscle in model.muscle_names:
+        bound(f"lce_{muscle}", LCE)
+        bound(f"a_{muscle}", (0.0, 1.0))
     return lo, hi
 
 
@@ -40,21 +45,23 @@ def control_bounds(model: Model) -> tuple[np.ndarray, np.ndarray]:
 
 
 def state_scale(model: Model) -> np.ndarray:
-    sl = model.slices()
-    s = np.ones(model.nx)
-    s[sl["qdot"]] = 3.0
-    s[sl["qdot"].start : sl["qdot"].start + 2] = 1.0
-    return s
+    """Nominal magnitudes: 3 rad/s for angular velocities, 1 for everything else."""
+    return np.array([3.0 if n.endswith("_dot") and n not in TRANSLATION_SPEEDS else 1.0 for n in model.state_names])
 
 
 def residual_scale(model: Model) -> np.ndarray:
-    """Typical magnitudes of the residual rows: velocity [m/s, rad/s], force [N] and moment
-    [N m], contraction balance [Fmax], activation rate [1/s]."""
-    sl = model.slices()
-    s = np.ones(model.nx)
-    s[sl["q"]] = 3.0
-    s[sl["qdot"]] = 50.0
-    s[sl["qdot"].start : sl["qdot"].start + 2] = model.params.body_weight
-    s[sl["lce"]] = 1.0
-    s[sl["a"]] = 10.0
-    return s
+    """Typical magnitudes of the residual rows, one per state in the model's order: velocity
+    [m/s, rad/s] for coordinates, force [N] (translations) and moment [N m] for velocities,
+    contraction balance [Fmax] for CE lengths, activation rate [1/s] for activations."""
+    def scale(name: str) -> float:
+        if name in TRANSLATION_SPEEDS:
+            return model.params.body_weight
+        if name.endswith("_dot"):
+            return 50.0
+        if name.startswith("lce_"):
+            return 1.0
+        if name.startswith("a_"):
+            return 10.0
+        return 3.0  # a coordinate: its row is the velocity definition
+
+    return np.array([scale(n) for n in model.state_names])

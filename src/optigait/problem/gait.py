@@ -49,16 +49,6 @@ class GaitProblem:
             raise CostError(f"duration: need 0 < lower <= upper, got {self.duration!r}")
         check_max_grf(self.max_vertical_grf_bw)
 
-    # ------------------------------------------------------------------ the maths
-    def mirror(self, x):
-        return ca.mtimes(ca.DM(self.model.state_mirror), x)
-
-    def advance(self, duration):
-        """The state change over a half cycle beyond mirroring: forward by speed * T."""
-        e = np.zeros(self.model.nx)
-        e[0] = 1.0
-        return ca.DM(e) * self.speed * duration
-
     def ocp(self) -> OCP:
         m = self.model
         x = ca.SX.sym("x", m.nx)
@@ -74,12 +64,13 @@ class GaitProblem:
         x0 = ca.SX.sym("x0", m.nx)
         x1 = ca.SX.sym("x1", m.nx)
         t = ca.SX.sym("T")
-        boundary = ca.Function("symmetry", [x0, x1, t], [x1 - self.mirror(x0) - self.advance(t)])
+        boundary = ca.Function("symmetry", [x0, x1, t], [x1 - m.half_cycle_later(x0, self.speed * t)])
 
         xl, xu = bounds.state_bounds(m, self.speed, self.duration[1])
         ul, uu = bounds.control_bounds(m)
         first_lb, first_ub = xl.copy(), xu.copy()
-        first_lb[0] = first_ub[0] = 0.0
+        origin = m.state_names.index("trunk_x")
+        first_lb[origin] = first_ub[origin] = 0.0
 
         def stage_parameters(tau):
             blocks = [np.asarray(c.parameters(tau), dtype=float).reshape(c.n_parameters, len(tau)) for c in self.costs]

@@ -67,13 +67,12 @@ class Solution:
     def full_cycle(self, model: Model) -> "Solution":
         """The whole gait cycle (2N + 1 nodes) from the half cycle by bilateral symmetry:
         the second half is the mirror image of the first, advanced by speed * T."""
-        adv = np.zeros(len(self.state_names))
-        adv[0] = self.states[-1, 0] - self.states[0, 0]
+        advance = self.column("trunk_x")[-1] - self.column("trunk_x")[0]
         return Solution(
             np.concatenate([self.time, self.time[1:] + self.duration]),
-            np.vstack([self.states, self.states[1:] @ model.state_mirror.T + adv]),
+            np.vstack([self.states, model.half_cycle_later(self.states[1:], advance)]),
             np.vstack([self.controls, self.controls[1:] @ model.control_mirror.T]),
-            np.vstack([self.grf, self.grf[1:][:, [2, 3, 0, 1]]]),
+            np.vstack([self.grf, self.grf[1:][:, [GRF_COLUMNS.index(_other_grf(c)) for c in GRF_COLUMNS]]]),
             self.state_names,
             self.control_names,
             dict(self.meta, full_cycle=True),
@@ -100,6 +99,10 @@ class Solution:
             for name, writer in (extra_files or {}).items():
                 writer(tmp / name)
         return Path(folder)
+
+
+def _other_grf(column: str) -> str:
+    return column[:-1] + {"r": "l", "l": "r"}[column[-1]]
 
 
 def _jsonable(obj):

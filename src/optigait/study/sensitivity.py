@@ -22,7 +22,7 @@ from .tasks import VARIANTS, variant_folder
 
 COLUMNS = (
     "variant", "cost", "kept_task", "converged_solves", "objective", "peak_stance_knee_flexion_deg", "knee_class",
-    "paper_class", "agrees_with_paper", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern",
+    "paper_class", "agrees_with_paper", "kept_by_first_pass", "restarts_lowered_objective_pct", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern",
     "contact_to_foot_flat_ms", "trunk_lean_mean_deg", "peak_vasti_activation", "peak_tibialis_ant_activation_at_contact",
 )
 IMPACT_LIMIT_BW = 1.5  # "a heel strike without a slap": the issue's and Winter's range is 1.0-1.3 BW
@@ -32,12 +32,25 @@ def _paper_class(cost: str) -> str | None:
     return "flexed" if cost in PAPER_FLEXED else "straight" if cost in PAPER_STRAIGHT else None
 
 
+def first_pass_choice(rows: list[dict]) -> dict[str, str]:
+    """Per cost, the task that would be kept by IPOPT's first verdict alone (before the
+    re-scaled restarts): the lowest first-pass objective among the converged solves."""
+    out = {}
+    for r in rows:
+        if r["converged"] and r["first_pass_objective"] is not None:
+            best = out.get(r["cost"])
+            if best is None or r["first_pass_objective"] < best[1]:
+                out[r["cost"]] = (r["task"], r["first_pass_objective"])
+    return {c: t for c, (t, _) in out.items()}
+
+
 def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[str, float | None]]:
     """Rows of variants.csv, and r(knee flexion, peak Vasti) per variant."""
     out, corr = [], {}
     for name in config.variant_names:
         rows = read_rows(variant_folder(folder, config, name), config, name)
         best = kept(rows)
+        before = first_pass_choice(rows)
         corr[name] = table2(rows)[1]
         for cost in config.costs:
             r = best.get(cost)
@@ -55,9 +68,18 @@ def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[st
                 "knee_class": ours,
                 "paper_class": paper,
                 "agrees_with_paper": None if ours is None or paper is None else ours == paper,
-                **{k: (r[k] if r else None) for k in COLUMNS[9:]},
+                "kept_by_first_pass": before.get(cost),
+                "restarts_lowered_objective_pct": _lowered(rows, cost),
+                **{k: (r[k] if r else None) for k in COLUMNS[COLUMNS.index("impact_peak_grf_bw"):]},
             })
     return out, corr
+
+
+def _lowered(rows: list[dict], cost: str) -> float | None:
+    """The largest fall of the objective from IPOPT's first verdict to the converged one, %."""
+    falls = [100.0 * (r["first_pass_objective"] - r["objective"]) / r["first_pass_objective"]
+             for r in rows if r["cost"] == cost and r["converged"] and r["first_pass_objective"]]
+    return max(falls) if falls else None
 
 
 def write_variants_csv(folder: Path, rows: list[dict]) -> Path:
@@ -94,9 +116,11 @@ def _verdicts(rows: list[dict], corr: dict[str, float | None], config: StudyConf
         soft = [r["cost"] for r in mine if r["cost"] in PAPER_FLEXED and r["impact_peak_grf_bw"] is not None
                 and r["impact_peak_grf_bw"] < IMPACT_LIMIT_BW and r["contact_pattern"] == "heel-first"]
         r_text = "-" if corr.get(name) is None else f"{corr[name]:.2f}"
+        switched = [r["cost"] for r in mine if r["kept_by_first_pass"] and r["kept_task"] and r["kept_by_first_pass"] != r["kept_task"]]
         lines.append(
             f"{name}: knee-flexion class agrees with the paper for {agree} of {len(judged)} costs; r(knee, Vasti) = {r_text}; "
-            f"fatigue-like costs with a heel-first contact and an impact below {IMPACT_LIMIT_BW} BW: {', '.join(soft) or 'none'}."
+            f"fatigue-like costs with a heel-first contact and an impact below {IMPACT_LIMIT_BW} BW: {', '.join(soft) or 'none'}; "
+            f"the converged-objective rule changed the kept solve for: {', '.join(switched) or 'none'}."
         )
     return lines
 

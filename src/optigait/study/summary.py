@@ -23,7 +23,7 @@ MEASURES = (
     "trunk_lean_mean_deg", "trunk_lean_range_deg", "stance_fraction",
 )
 COLUMNS = (
-    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "objective_relative_change",
+    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "first_pass_objective", "objective_relative_change",
     "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES, "half_cycle_duration_s",
 )
 
@@ -61,6 +61,7 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             "iterations": meta.get("iterations"),
             "solve_time_s": meta.get("solve_time_s"),
             "build_time_s": meta.get("build_time_s"),
+            "first_pass_objective": (meta.get("convergence", {}).get("passes") or [{}])[0].get("objective"),
             "objective_relative_change": meta.get("convergence", {}).get("relative_change"),
             "kept": False,
             "local_minimum": False,
