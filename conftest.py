@@ -8,3 +8,13 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def model():
+    """The packaged gait2d model, built once for every test that needs it."""
+    from optigait.model import Model  # after the environment above is set
+
+    return Model()

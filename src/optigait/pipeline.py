@@ -22,7 +22,7 @@ from .problem.gait import MAX_SPEED, GaitProblem
 from .problem.guess import resample, winter_guess
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
-from .solve import SolveResult, solve
+from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory
 
 DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
@@ -92,9 +92,12 @@ def solve_gait(
     ipopt: dict | None = None,
 ) -> Solution:
     """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
-    problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
-    transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
-    result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
+    with deferred_interrupt():
+        problem = GaitProblem(model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds)
+        check_interrupt()
+        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
+        check_interrupt()
+        result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
     return to_solution(model, problem, settings, result, guess_description, kind)
 
 
@@ -143,8 +146,10 @@ def track(model: Model, settings: Settings, speed: float | None = None, progress
     s = tracking_settings(settings, speed)
     lo, hi = s.duration_bounds
     duration = min(max(winter_data().cycle_duration / 2.0, lo), hi)
-    guess = winter_guess(model, s.nodes, s.speed, duration)
-    return solve_gait(model, tracking_cost(), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
+    with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
+        guess = winter_guess(model, s.nodes, s.speed, duration)
+        check_interrupt()
+        return solve_gait(model, tracking_cost(), s, guess, None, progress, "track ", "Winter mean kinematics", kind="track")
 
 
 def cache_dir() -> Path:

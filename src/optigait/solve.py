@@ -10,6 +10,7 @@ import signal
 import sys
 import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TextIO
 
@@ -55,18 +56,32 @@ class SolveResult:
         return self
 
 
-class _Progress(ca.Callback):
-    """IPOPT iteration callback: prints one live line (iteration, objective, infeasibility)
-    when given a stream, and asks IPOPT to stop once ``interrupted`` is set (by Ctrl-C)."""
+PLAIN_LINE_INTERVAL_S = 5.0  # where the stream is not a terminal, one progress line this often
 
-    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO | None, label: str):
+_interrupt = threading.Event()
+
+
+def _now() -> float:
+    return time.perf_counter()
+
+
+class _Progress(ca.Callback):
+    """IPOPT iteration callback: progress (iteration, objective, infeasibility) when given a
+    stream, and a stop request to IPOPT once Ctrl-C was pressed (see ``deferred_interrupt``).
+    On a terminal the progress is one live line rewritten in place; elsewhere (a log file, CI,
+    a Dask worker) a carriage return does not rewind, so a plain line every few seconds."""
+
+    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO | None, label: str, plain_interval_s: float):
         ca.Callback.__init__(self)
         self.n_x, self.n_g = n_x, n_g
         self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
         self.stream, self.label = stream, label
+        self.live = stream is not None and _is_terminal(stream)
+        self.plain_interval_s = plain_interval_s
         self.iteration = 0
-        self.interrupted = False
         self.t0 = None
+        self.last_written = None  # time of the last plain line
+        self.unwritten = ""  # the newest plain line, if not written yet
         self.construct("progress", {"enable_fd": False})
 
     def get_n_in(self):
@@ -92,22 +107,44 @@ class _Progress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, args):
-        if self.interrupted:
+        if _interrupt.is_set():
             return [1]  # non-zero: IPOPT stops with User_Requested_Stop
         if self.stream is None:
             return [0]
+        now = _now()
         if self.t0 is None:
-            self.t0 = time.perf_counter()
+            self.t0 = now
         g = np.asarray(args[ca.nlpsol_out().index("g")]).ravel()
         f = float(args[ca.nlpsol_out().index("f")])
         viol = float(np.max(np.concatenate([[0.0], self.lbg - g, g - self.ubg]))) if g.size else 0.0
-        self.stream.write(
-            f"\r{self.label}iteration {self.iteration:4d}  objective {f: .6e}  infeasibility {viol:.2e}  "
-            f"{time.perf_counter() - self.t0:6.1f} s "
-        )
+        text = f"{self.label}iteration {self.iteration:4d}  objective {f: .6e}  infeasibility {viol:.2e}  {now - self.t0:6.1f} s"
+        if self.live:
+            self.stream.write(f"\r{text} ")
+        elif self.last_written is None or now - self.last_written >= self.plain_interval_s:
+            self.stream.write(text + "\n")
+            self.last_written, self.unwritten = now, ""
+        else:
+            self.unwritten = text
         self.stream.flush()
         self.iteration += 1
         return [0]
+
+    def finish(self) -> None:
+        """End the live line; in a log, write the last iteration if it was not written."""
+        if self.stream is None:
+            return
+        if self.live:
+            self.stream.write("\n")
+        elif self.unwritten:
+            self.stream.write(self.unwritten + "\n")
+        self.stream.flush()
+
+
+def _is_terminal(stream: TextIO) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):  # no isatty, or a closed file
+        return False
 
 
 def objective_scale(transcription: Transcription, w0: np.ndarray) -> float:
@@ -119,27 +156,33 @@ def objective_scale(transcription: Transcription, w0: np.ndarray) -> float:
     return 1.0 / f0 if np.isfinite(f0) and f0 > 1e-300 else 1.0
 
 
-class _stop_on_interrupt:
-    """While IPOPT runs, Ctrl-C sets a flag that the iteration callback turns into a clean
-    stop (a KeyboardInterrupt raised inside IPOPT's callback would be swallowed by IPOPT).
-    Only the main thread can own signal handlers; elsewhere this does nothing."""
+def _defer(signum, frame):
+    _interrupt.set()
 
-    def __init__(self, callback: _Progress):
-        self.callback = callback
-        self.previous = None
 
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            self.previous = signal.signal(signal.SIGINT, self._handle)
-        return self
+@contextmanager
+def deferred_interrupt():
+    """Ctrl-C inside the block only sets a flag: ``check_interrupt`` (called between build
+    steps), the IPOPT callback and the end of the block turn it into a KeyboardInterrupt
+    raised from Python. Raised at once, it would land inside CasADi's C++ (building the NLP,
+    IPOPT), which swallows it or turns it into a SystemError. Only the main thread can own
+    signal handlers; elsewhere, and inside an outer block, this only passes through."""
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is _defer:
+        yield
+        return
+    _interrupt.clear()
+    previous = signal.signal(signal.SIGINT, _defer)
+    try:
+        yield
+        check_interrupt()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        _interrupt.clear()
 
-    def _handle(self, signum, frame):
-        self.callback.interrupted = True
 
-    def __exit__(self, *exc):
-        if self.previous is not None:
-            signal.signal(signal.SIGINT, self.previous)
-        return False
+def check_interrupt() -> None:
+    if _interrupt.is_set():
+        raise KeyboardInterrupt
 
 
 def solve(
@@ -148,27 +191,31 @@ def solve(
     ipopt: dict | None = None,
     progress: TextIO | None = sys.stderr,
     label: str = "",
+    plain_interval_s: float = PLAIN_LINE_INTERVAL_S,
 ) -> SolveResult:
-    """Solve from ``guess``. ``progress=None`` keeps quiet."""
+    """Solve from ``guess``. ``progress=None`` keeps quiet; ``plain_interval_s``: seconds
+    between progress lines where ``progress`` is not a terminal."""
+    with deferred_interrupt():
+        return _solve(transcription, guess, ipopt, progress, label, plain_interval_s)
+
+
+def _solve(transcription, guess, ipopt, progress, label, plain_interval_s) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     t0 = time.perf_counter()
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
     if "obj_scaling_factor" not in opts:
         opts["obj_scaling_factor"] = objective_scale(transcription, w0)
-    callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label)
+    callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label, plain_interval_s)
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
     solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
     build = time.perf_counter() - t0
+    check_interrupt()  # Ctrl-C while the NLP was built: stop before IPOPT starts
     t1 = time.perf_counter()
-    with _stop_on_interrupt(callback):
-        sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
+    sol = solver(x0=w0, p=transcription.parameters, lbx=transcription.lbx, ubx=transcription.ubx, lbg=transcription.lbg, ubg=transcription.ubg)
     solve_time = time.perf_counter() - t1
-    if progress is not None:
-        progress.write("\n")
-        progress.flush()
-    if callback.interrupted:  # Ctrl-C: the caller must not write a result
-        raise KeyboardInterrupt
+    callback.finish()
+    check_interrupt()  # IPOPT stopped on Ctrl-C: the caller must not write a result
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     w = np.asarray(sol["x"]).ravel()

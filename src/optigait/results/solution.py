@@ -116,6 +116,20 @@ def _jsonable(obj):
     return obj
 
 
+def _check_node_count(folder: Path, meta: dict, rows: int) -> None:
+    """A truncated or padded trajectory.csv still parses; the node count in solution.json
+    tells (N intervals, N + 1 rows; older folders without it are taken as they are)."""
+    if "nodes" not in meta:
+        return
+    nodes = meta["nodes"]
+    if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 1:
+        raise SolutionError(f"result folder '{folder}': {META_FILE} nodes: must be a whole number >= 1, got {nodes!r}")
+    if rows != nodes + 1:
+        raise SolutionError(
+            f"result folder '{folder}': {TRAJECTORY_FILE} has {rows} rows, {META_FILE} says {nodes} nodes ({nodes + 1} rows)"
+        )
+
+
 def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
     """Read a result folder; with ``model``, check that it was made with the same model."""
     folder = Path(folder)
@@ -129,6 +143,8 @@ def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
         meta = json.loads(meta_path.read_text())
     except json.JSONDecodeError as exc:
         raise SolutionError(f"result folder '{folder}': {META_FILE} is not valid JSON ({exc.msg})") from None
+    if not isinstance(meta, dict):
+        raise SolutionError(f"result folder '{folder}': {META_FILE} is not a JSON object (found a {type(meta).__name__})")
     try:
         with open(traj_path, newline="") as fh:
             rows = list(csv.reader(fh))
@@ -139,6 +155,7 @@ def load_solution(folder: str | Path, model: Model | None = None) -> Solution:
         raise SolutionError(f"result folder '{folder}': {TRAJECTORY_FILE} is corrupt (ragged, empty or non-finite)")
     if meta.get("columns") != header:
         raise SolutionError(f"result folder '{folder}': {TRAJECTORY_FILE} columns do not match {META_FILE}")
+    _check_node_count(folder, meta, body.shape[0])
     n_grf = len(GRF_COLUMNS)
     names = header[1:-n_grf]
     state_names = [n for n in names if not n.startswith("u_")]

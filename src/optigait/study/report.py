@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import base64
 import html
 import io
 from pathlib import Path
@@ -14,6 +13,8 @@ from ..atomic import atomic_file, write_text
 from ..model import Model
 from ..plots.gait import angles_grf_figure, stick_figure
 from ..results import SolutionError, load_solution
+from . import html as html_parts
+from . import report_text
 from .config import StudyConfig
 from .summary import (
     KNEE_FLEXION_THRESHOLD_DEG,
@@ -162,28 +163,17 @@ def _fmt(v, spec=".2f"):
     return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, spec)
 
 
-def _img(fig: Figure) -> str:
+def _png(fig: Figure) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80)
-    return f'<img alt="figure" src="data:image/png;base64,{base64.b64encode(buf.getvalue()).decode()}">'
+    return buf.getvalue()
 
 
-def _table(rows: list[dict], cols: list[str]) -> str:
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
-    body = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(_cell(r.get(c)))}</td>" for c in cols) + "</tr>" for r in rows
-    )
-    return f"<table><tr>{head}</tr>{body}</table>"
+def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None, command: str | None = None) -> Path:
+    """summary.csv, tables, figures and report.html from the saved solves alone. ``command``:
+    the command line that made the study, for the report's "how this was made" line."""
+    from ..pipeline import versions
 
-
-def _cell(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return "-" if v is None else str(v)
-
-
-def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None) -> Path:
-    """summary.csv, tables, figures and report.html from the saved solves alone."""
     folder = Path(folder)
     model = Model()
     rows = read_rows(folder, config)
@@ -192,27 +182,28 @@ def build_report(folder: str | Path, config: StudyConfig, wall_time_s: float | N
     sols = _kept_solutions(model, folder, rows)
     figs = make_figures(model, folder, sols)
     t2, corr = table2(rows)
-    stats_cols = ["task", "cost", "guess", "status", "converged", "objective", "iterations", "solve_time_s", "kept", "local_minimum",
-                  "peak_stance_knee_flexion_deg", "peak_vasti_activation", "impact_peak_grf_bw", "stance_fraction"]
     solved = [r for r in rows if r["solve_time_s"] is not None]
     timing = (
         f"{len(solved)} solves; median solve time {np.median([r['solve_time_s'] for r in solved]):.1f} s"
         if solved else "no solves"
     ) + (f"; study wall time {wall_time_s:.0f} s" if wall_time_s else "")
     parts = [
-        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>optigait study</title>",
-        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;font-size:12px}"
-        "td,th{border:1px solid #bbb;padding:2px 6px}img{max-width:100%}.bad{color:#b00}</style></head><body>",
+        "<!DOCTYPE html><html><head><meta charset='utf-8'>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'><title>optigait study</title>",
+        f"<style>{html_parts.STYLE}</style></head><body>",
         "<h1>optigait: optimality principles for gait (Ackermann &amp; van den Bogert 2010)</h1>",
-        f"<p>Configuration: {html.escape(str(config.to_dict()))}<br>{html.escape(timing)}</p>",
+        f"<p class='made'>{html.escape(report_text.made_with(versions(), command))}</p>",
+        "<h2>Configuration</h2>" + html_parts.key_value_table(report_text.configuration(config.to_dict())),
+        f"<p>{html.escape(timing)}</p>",
         "<h2>Compared with the paper</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in comparison(rows)) + "</ul>",
-        "<h2>Table 1: cost functions</h2>" + _table(table1(), ["cost", "p", "weights"]),
+        "<h2>Table 1: cost functions</h2>" + html_parts.table(table1(), report_text.TABLE1_COLUMNS),
         "<h2>Table 2: stance knee flexion vs peak Vasti activation</h2>"
-        + _table(t2, ["cost", "p", "weighting", "knee_flexion_deg", "vasti_activation"])
+        + html_parts.table(t2, report_text.TABLE2_COLUMNS)
         + f"<p>Pearson correlation: {'-' if corr is None else f'{corr:.3f}'}</p>",
-        "<h2>Solves</h2>" + _table(rows, stats_cols),
+        "<h2>Solves</h2>" + html_parts.table(rows, report_text.SOLVE_COLUMNS),
+        "<h2>Figures</h2>",
     ]
     for name, fig in figs.items():
-        parts.append(f"<h2>{html.escape(name)}</h2>{_img(fig)}")
+        parts.append(html_parts.figure(_png(fig), report_text.CAPTIONS.get(name, name.replace("_", " "))))
     parts.append("</body></html>")
     return write_text(folder / "report.html", "\n".join(parts))

@@ -4,14 +4,8 @@ real mesh; everything else reuses these two folders."""
 
 import pytest
 
-from optigait.model import Model
 from optigait.pipeline import Settings, guess_from_solution, solve_gait, track
 from optigait.problem.costs import family_cost
-
-
-@pytest.fixture(scope="session")
-def model():
-    return Model()
 
 
 @pytest.fixture(scope="session")

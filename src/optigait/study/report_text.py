@@ -1,0 +1,82 @@
+"""The words of report.html: column headers with units, figure captions, the configuration as
+a table and the line that says how the report was made."""
+
+from __future__ import annotations
+
+from datetime import datetime, timezone
+
+from .html import number
+
+SOLVE_COLUMNS = {
+    "task": "solve",
+    "cost": "cost",
+    "guess": "initial guess",
+    "status": "IPOPT status",
+    "converged": "converged",
+    "objective": "objective",
+    "iterations": "iterations",
+    "solve_time_s": "solve time (s)",
+    "kept": "kept",
+    "local_minimum": "local minimum",
+    "peak_stance_knee_flexion_deg": "peak stance knee flexion (deg)",
+    "peak_vasti_activation": "peak Vasti activation (0–1)",
+    "impact_peak_grf_bw": "impact GRF peak (body weights)",
+    "stance_fraction": "stance (fraction of the cycle)",
+}
+TABLE1_COLUMNS = {"cost": "cost", "p": "exponent p", "weights": "weight of muscle i"}
+TABLE2_COLUMNS = {
+    "cost": "cost",
+    "p": "exponent p",
+    "weighting": "weights",
+    "knee_flexion_deg": "peak stance knee flexion (deg)",
+    "vasti_activation": "peak Vasti activation (0–1)",
+}
+
+_GAIT_PANELS = (
+    "right hip, knee and ankle angles (deg; flexion and dorsiflexion up) and horizontal and vertical ground "
+    "reaction force (body weights) over one gait cycle from right heel strike; grey band: Winter's mean ± 1 SD"
+)
+CAPTIONS = {
+    "fig1_volume_weights": f"Fig. 1. Costs with muscle-volume weights (J5–J8), kept solutions: {_GAIT_PANELS}.",
+    "fig2_unit_weights": f"Fig. 2. Costs with unit weights (J1–J4), kept solutions: {_GAIT_PANELS}.",
+    "fig3_stick_figures": "Fig. 3. Stick figures over one gait cycle of J6 (p = 2, volume weights) and J3 "
+    "(p = 3, unit weights), as in the paper; right leg red; x in metres.",
+    "fig4_activations": "Fig. 4. Right-leg muscle activations (0–1) over one gait cycle from right heel strike; "
+    "left: volume weights (J5–J8), right: unit weights (J1–J4).",
+}
+
+# label and unit of each study-file key; keys not listed are shown by name
+_SETTINGS = {
+    "speed": ("walking speed", "m/s"),
+    "nodes": ("mesh (--nodes: intervals per half cycle)", ""),
+    "scheme": ("transcription scheme", ""),
+    "tolerance": ("IPOPT tolerance", ""),
+    "max_iterations": ("IPOPT iteration limit", ""),
+    "first": ("cost solved first, from the tracking solution", ""),
+    "costs": ("costs", ""),
+    "guesses": ("initial guesses of the other costs", ""),
+    "custom": ("custom costs (Eq. 9)", ""),
+}
+
+
+def _value(v) -> str:
+    if isinstance(v, dict):
+        return ", ".join(f"{k} = {_value(x)}" for k, x in v.items())
+    if isinstance(v, (list, tuple)):
+        return "; ".join(_value(x) for x in v) if v else "none"
+    return number(v)
+
+
+def configuration(config: dict) -> list[tuple[str, str]]:
+    rows = []
+    for key, value in config.items():
+        label, unit = _SETTINGS.get(key, (key.replace("_", " "), ""))
+        rows.append((label, f"{_value(value)} {unit}".strip()))
+    return rows
+
+
+def made_with(versions: dict[str, str], command: str | None, when: datetime | None = None) -> str:
+    when = when or datetime.now(timezone.utc)
+    tools = ", ".join(f"{name} {v}" for name, v in versions.items())
+    how = f" by `{command}`" if command else ""
+    return f"Made{how} on {when:%Y-%m-%d %H:%M} UTC with {tools}."
