@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -35,6 +36,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
 
+    out = _out_folder(args.out)
     model = _load_model(args.params)
     print(model.summary())
     t0 = time.perf_counter()
@@ -46,7 +48,6 @@ def cmd_model(args: argparse.Namespace) -> int:
         f"hip height {st.x[1]:.3f} m, knee {np.degrees(st.x[4]):.1f} deg, ankle {np.degrees(st.x[5]):.1f} deg; "
         f"vertical GRF {vertical:.2f} N = {vertical / model.params.body_weight:.5f} body weights"
     )
-    out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     files = [save_standing_figure(model, st.x, out / "standing.png", grf=vertical)]
     if not args.no_isometric:
@@ -76,36 +77,55 @@ def _settings(args: argparse.Namespace):
 
 
 def _costs(args: argparse.Namespace):
-    from .problem.costs import COST_FAMILY, CostError, Effort, family_cost
+    from .problem.costs import CostError, Effort, family_cost
 
     try:
+        family = family_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
         if args.p is not None or args.weighting is not None:
-            base_p, base_w = COST_FAMILY.get(args.cost, (None, "unit")) if args.cost else (None, "unit")
-            p = args.p if args.p is not None else base_p
-            if p is None:
-                raise CostError("--p: give an exponent with --weighting, or a --cost of J1..J8")
-            weighting = args.weighting or base_w
+            p = args.p if args.p is not None else family.exponent
+            weighting = args.weighting or family.weighting
             return [Effort(exponent=p, weighting=weighting, name=f"p{p:g}_{weighting}")]
-        return [family_cost(args.cost)]
+        return [family]
     except CostError as exc:
         msg = str(exc)
         raise UsageError(msg if msg.startswith("--") else f"--{msg}") from None
 
 
-def _load_result(folder: str, model):
+def _load_result(folder: str, model, option: str = "DIR"):
     from .results import SolutionError, load_solution
 
     try:
         return load_solution(folder, model)
     except SolutionError as exc:
-        raise UsageError(str(exc)) from None
+        raise UsageError(f"{option}: {exc}") from None
 
 
-def _out_folder(path: str) -> Path:
+def _out_folder(path: str | Path, option: str = "--out") -> Path:
+    """A folder to create or fill, checked before any work: a solve must not run for minutes
+    and then find that its result cannot be written."""
     out = Path(path)
     if out.exists() and not out.is_dir():
-        raise UsageError(f"--out: '{out}' exists and is not a folder")
+        raise UsageError(f"{option}: '{out}' exists and is not a folder")
+    _creatable(out.parent, out, option)
     return out
+
+
+def _out_file(path: str | Path, option: str) -> Path:
+    out = Path(path)
+    if out.is_dir():
+        raise UsageError(f"{option}: '{out}' is a folder, not a file")
+    _creatable(out.parent, out, option)
+    return out
+
+
+def _creatable(parent: Path, target: Path, option: str) -> None:
+    existing = parent
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise UsageError(f"{option}: cannot create '{target}': '{existing}' is a file")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
 def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
@@ -140,9 +160,9 @@ def cmd_track(args: argparse.Namespace) -> int:
     """Track Winter's normative data; the result is the default guess for predictions."""
     from .pipeline import track
 
+    out = _out_folder(args.out)
     model = _load_model(args.params)
     settings = _settings(args)
-    out = _out_folder(args.out)
     speed = args.speed if args.speed_given else None
     sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr)
     return _finish(model, sol, out, args)
@@ -150,15 +170,17 @@ def cmd_track(args: argparse.Namespace) -> int:
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
-    from .pipeline import cached_tracking, guess_from_solution, solve_gait
+    from .pipeline import cache_dir, cached_tracking, guess_from_solution, solve_gait
 
+    out = _out_folder(args.out)
+    if not args.guess:
+        _out_folder(cache_dir(), "OPTIGAIT_CACHE (the tracking cache)")
     model = _load_model(args.params)
     settings = _settings(args)
     costs = _costs(args)
-    out = _out_folder(args.out)
     progress = None if args.quiet else sys.stderr
     if args.guess:
-        guess_sol = _load_result(args.guess, model)
+        guess_sol = _load_result(args.guess, model, "--guess")
         description = f"result folder {args.guess}"
     else:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
@@ -171,9 +193,9 @@ def cmd_predict(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from .plots.gait import save_solution_figures
 
+    folder = _out_folder(Path(args.dir) / "figures", "DIR/figures")
     model = _load_model(args.params)
     sol = _load_result(args.dir, model)
-    folder = Path(args.dir) / "figures"
     folder.mkdir(exist_ok=True)
     for f in save_solution_figures(model, sol, folder):
         print(f"wrote {f}")
@@ -183,9 +205,9 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_animate(args: argparse.Namespace) -> int:
     from .plots.animate import animate
 
+    path = _out_file(args.output, "--output") if args.output else Path(args.dir) / "stick_figure.gif"
     model = _load_model(args.params)
     sol = _load_result(args.dir, model)
-    path = Path(args.output) if args.output else Path(args.dir) / "stick_figure.gif"
     print(f"wrote {animate(model, sol, path)}")
     return 0
 
@@ -241,22 +263,22 @@ def cmd_study(args: argparse.Namespace) -> int:
         if not marker.is_file():
             raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
         config = config_from_dict(json.loads(marker.read_text())["config"])
-        print(f"wrote {build_report(folder, config)}")
+        print(f"wrote {build_report(folder, config, command=_command_line(args))}")
         return 0
+    folder = _out_folder(args.out)
     try:
         config = load_config(args.config)
     except StudyConfigError as exc:
         raise UsageError(f"--config: {exc}") from None
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be >= 1, got {args.workers}")
-    folder = Path(args.out)
     t0 = time.perf_counter()
     try:
         run_study(config, folder, scheduler=args.scheduler, workers=args.workers)
     except StudyError as exc:
         raise UsageError(str(exc)) from None
     wall = time.perf_counter() - t0
-    report = build_report(folder, config, wall_time_s=wall)
+    report = build_report(folder, config, wall_time_s=wall, command=_command_line(args))
     rows = read_rows(folder, config)
     missing = sorted({r["cost"] for r in rows} - set(kept(rows)))
     print(f"study finished in {wall:.0f} s; summary {folder / 'summary.csv'}; report {report}")
@@ -266,23 +288,27 @@ def cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_line(args: argparse.Namespace) -> str:
+    return shlex.join(["optigait", *args.argv])
+
+
 class _SpeedAction(argparse.Action):
     def __call__(self, parser, namespace, values, option_string=None):
         setattr(namespace, self.dest, values)
         namespace.speed_given = True
 
 
-def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None) -> None:
-    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help="average walking speed [m/s] (default 1.1)")
-    p.add_argument("--nodes", type=int, default=50, help="collocation nodes over the half cycle (default 50, at least 5)")
-    p.add_argument("--scheme", default="euler", help="transcription: euler (default) or midpoint")
-    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance (default 1e-6)")
-    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit (default 3000)")
-    p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
-    p.add_argument("--out", required=out_default is None, default=out_default, help="result folder")
-    p.add_argument("--quiet", action="store_true", help="no live progress line")
-    p.add_argument("--json", action="store_true", help="print solution.json to standard output")
-    p.add_argument("--no-figures", action="store_true", help="do not draw figures")
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, speed_default: str = "%(default)s m/s") -> None:
+    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help=f"average walking speed [m/s] (default {speed_default})")
+    p.add_argument("--nodes", type=int, default=50, help="mesh: collocation intervals over the half cycle [count], at least 5 (default %(default)s)")
+    p.add_argument("--scheme", default="euler", help="transcription: euler or midpoint (default %(default)s)")
+    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance [1; the objective is scaled to 1 at the guess] (default %(default)s)")
+    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit [iterations] (default %(default)s)")
+    p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
+    p.add_argument("--out", required=out_default is None, default=out_default, help="result folder (required)")
+    p.add_argument("--quiet", action="store_true", help="no progress output (default: progress on standard error)")
+    p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
+    p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
     p.set_defaults(speed_given=False)
 
 
@@ -301,13 +327,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_params)
 
     p = sub.add_parser("track", help="track Winter's normative walking data")
-    _add_solve_options(p, out_default=None)
+    _add_solve_options(p, out_default=None, speed_default="Winter's speed and cycle time; with --speed the duration is free")
     p.set_defaults(func=cmd_track)
 
     p = sub.add_parser("predict", help="predict gait from an optimality principle")
-    p.add_argument("--cost", default="J4", help="cost of the paper's family J1..J8 (default J4)")
-    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 (> 0)")
-    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8 (default %(default)s)")
+    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
+    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
     p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_predict)
@@ -343,7 +369,9 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
+    args.argv = argv
     try:
         return args.func(args)
     except UsageError as exc:

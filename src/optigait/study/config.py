@@ -58,13 +58,18 @@ class StudyConfig:
         except SettingsError as exc:
             raise StudyConfigError(str(exc).replace("--max-iter", "max_iterations").replace("--tol", "tolerance").lstrip("-")) from None
         known = set(COST_FAMILY) | {c.name for c in self.custom}
+        names = [c.name for c in self.custom]
         for c in self.custom:
             if c.name in COST_FAMILY or c.name == "tracking":
                 raise StudyConfigError(f"custom.name: {c.name!r} is taken (J1..J8 and 'tracking' are reserved)")
+            if names.count(c.name) > 1:
+                raise StudyConfigError(f"custom.name: {c.name!r} is given {names.count(c.name)} times (each custom cost needs its own name)")
             try:
                 Effort(exponent=c.p, weighting=c.weighting, name=c.name)
             except CostError as exc:
                 raise StudyConfigError(f"custom.{exc}") from None
+        if not self.costs:
+            raise StudyConfigError(f"costs: at least one cost is needed (allowed: {', '.join(sorted(known))})")
         for name in self.costs:
             if name not in known:
                 raise StudyConfigError(

@@ -23,6 +23,14 @@ class StudyError(RuntimeError):
 
 def prepare_folder(folder: Path, config: StudyConfig) -> None:
     """Create the study folder, or check that an existing one was made by this configuration."""
+    record = check_folder(folder, config)
+    if record is not None:
+        create_folder(folder, record)
+
+
+def check_folder(folder: Path, config: StudyConfig) -> dict | None:
+    """Raise StudyError unless ``folder`` is new, empty or a study folder of this configuration;
+    return the study.json record to write for a new one (None: it exists). Writes nothing."""
     folder = Path(folder)
     marker = folder / STUDY_FILE
     model_digest = Model().params.digest()
@@ -34,11 +42,16 @@ def prepare_folder(folder: Path, config: StudyConfig) -> None:
                 f"study folder '{folder}' was made by a different configuration (digest {old.get('config_digest')}, "
                 f"this one {record['config_digest']}); use another folder"
             )
-        return
+        return None
     if folder.exists() and any(folder.iterdir()):
         raise StudyError(f"study folder '{folder}' exists and is not a study folder; use an empty or new folder")
+    return record
+
+
+def create_folder(folder: Path, record: dict) -> None:
+    folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    write_text(marker, json.dumps(record, indent=2) + "\n")
+    write_text(folder / STUDY_FILE, json.dumps(record, indent=2) + "\n")
 
 
 def _client(scheduler: str | None, workers: int | None):
@@ -73,11 +86,13 @@ def run_study(
     from distributed import as_completed
 
     folder = Path(folder)
-    prepare_folder(folder, config)
+    record = check_folder(folder, config)
     tasks = plan(config)
-    client, cluster = _client(scheduler, workers)
+    client, cluster = _client(scheduler, workers)  # an unreachable scheduler: nothing is written yet
     t0 = time.perf_counter()
     try:
+        if record is not None:
+            create_folder(folder, record)
         futures = {}
         for task in tasks:
             deps = [futures[d] for d in task.depends]

@@ -2,10 +2,12 @@
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -16,28 +18,63 @@ def run(*args, cwd=None, env=None):
     return subprocess.run([sys.executable, "-m", "optigait", *args], capture_output=True, text=True, cwd=cwd, env=e)
 
 
-@pytest.mark.parametrize(
-    "args, option",
-    [
-        (["--cost", "J9"], "--cost"),
-        (["--p", "0"], "--p"),
-        (["--p", "-2", "--weighting", "unit"], "--p"),
-        (["--weighting", "mass", "--p", "2"], "--weighting"),
-        (["--speed", "0"], "--speed"),
-        (["--speed", "-1"], "--speed"),
-        (["--speed", "6"], "--speed"),
-        (["--nodes", "4"], "--nodes"),
-        (["--scheme", "rk4"], "--scheme"),
-        (["--guess", "does/not/exist"], "result folder"),
-    ],
-)
-def test_bad_input_is_one_clear_line_and_writes_nothing(tmp_path, args, option):
+def test_bad_input_from_a_real_process_is_one_line_and_exit_status_2(tmp_path):
+    """The cases themselves are in test_bad_input (in-process); this one runs the installed
+    entry point end to end."""
     out = tmp_path / "out"
-    r = run("predict", *args, "--out", str(out), env={"OPTIGAIT_CACHE": str(tmp_path / "cache")})
+    r = run("predict", "--cost", "J9", "--p", "2", "--out", str(out), env={"OPTIGAIT_CACHE": str(tmp_path / "cache")})
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and option in lines[0] and "Traceback" not in r.stderr
-    assert not out.exists() and not (tmp_path / "cache").exists()
+    assert len(lines) == 1 and "--cost" in lines[0] and "Traceback" not in r.stderr
+    assert not any(tmp_path.iterdir())
+
+
+def test_version(capsys):
+    from importlib.metadata import version
+
+    from optigait import __version__
+    from optigait.cli import main
+
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out.strip() == f"optigait {__version__}" == f"optigait {version('optigait')}"
+
+
+def test_predict_help_gives_unit_and_default_of_every_option():
+    from optigait.cli import build_parser
+
+    predict = build_parser()._subparsers._group_actions[0].choices["predict"]
+    options = [a for a in predict._actions if a.option_strings and a.dest != "help"]
+    assert len(options) >= 13
+    for a in options:
+        text = a.help % {"default": a.default}
+        assert "default" in text or "required" in text, a.option_strings
+        if a.type in (int, float):
+            assert re.search(r"\[[^\]]+\]", text), f"{a.option_strings[0]}: no [unit] in {text!r}"
+        if a.default not in (None, False):
+            assert str(a.default) in text, a.option_strings
+    shown = predict.format_help()
+    assert "[m/s] (default 1.1 m/s)" in shown and "(default 1e-06)" in shown
+
+
+def test_ctrl_c_while_the_tracking_guess_is_built_is_clean(tmp_path):
+    """No cached tracking solution: the tracking guess is built (Winter guess, NLP) first."""
+    out, cache = tmp_path / "out", tmp_path / "cache"
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPTIGAIT_CACHE=str(cache))
+    p = subprocess.Popen(
+        [sys.executable, "-m", "optigait", "predict", "--out", str(out)], stderr=subprocess.PIPE, text=True, env=env,
+    )
+    first = p.stderr.readline()
+    assert "solving the tracking problem first" in first, first
+    time.sleep(1.0)  # inside the build of the guess and the NLP (several seconds at 50 nodes)
+    p.send_signal(signal.SIGINT)
+    rest = p.stderr.read()
+    assert p.wait(timeout=60) == 130, rest
+    assert "Traceback" not in rest and "Error" not in rest, rest
+    assert "iteration" not in rest  # stopped before IPOPT started
+    assert rest.strip().splitlines()[-1] == "optigait predict: interrupted"
+    assert not out.exists() and not (cache.exists() and any(cache.iterdir()))
 
 
 def _copy(src: Path, dst: Path) -> Path:

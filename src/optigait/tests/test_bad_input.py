@@ -1,0 +1,134 @@
+"""Bad input on the command line, in-process (``cli.main``): one line naming the option or
+file, exit status 2, nothing written, and no work started before the input was checked."""
+
+import json
+
+import numpy as np
+import pytest
+
+from optigait import cli
+from optigait.results.tests.synthetic import half_cycle
+
+
+@pytest.fixture
+def no_work(monkeypatch):
+    """Any command that gets past its checks fails the test instead of solving for minutes."""
+
+    def started(*args, **kw):
+        raise AssertionError("work started before the input was checked")
+
+    monkeypatch.setattr(cli, "_load_model", started)
+    monkeypatch.setattr("optigait.study.runner.run_study", started)
+
+
+@pytest.fixture
+def no_solve(monkeypatch):
+    def started(*args, **kw):
+        raise AssertionError("a solve started although the input was bad")
+
+    monkeypatch.setattr("optigait.pipeline.cached_tracking", started)
+    monkeypatch.setattr("optigait.pipeline.solve_gait", started)
+
+
+def refused(capsys, *argv) -> str:
+    code = cli.main(list(argv))
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--cost", "J9"], "--cost"),
+        (["--cost", "J9", "--p", "2"], "--cost"),
+        (["--cost", "J9", "--weighting", "volume"], "--cost"),
+        (["--p", "0"], "--p"),
+        (["--p", "-2", "--weighting", "unit"], "--p"),
+        (["--weighting", "mass", "--p", "2"], "--weighting"),
+        (["--speed", "0"], "--speed"),
+        (["--speed", "-1"], "--speed"),
+        (["--speed", "6"], "--speed"),
+        (["--nodes", "4"], "--nodes"),
+        (["--scheme", "rk4"], "--scheme"),
+        (["--guess", "does/not/exist"], "--guess"),
+    ],
+)
+def test_bad_predict_options(tmp_path, monkeypatch, capsys, no_solve, args, option):
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    line = refused(capsys, "predict", *args, "--out", str(tmp_path / "out"))
+    assert option in line
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.fixture
+def guess(model, tmp_path):
+    sol = half_cycle(model, {"hip_r": lambda ph: 0.3 * np.cos(2 * np.pi * ph)}, nodes=10)
+    return sol.save(tmp_path / "guess")
+
+
+def _json_array(folder):
+    (folder / "solution.json").write_text(json.dumps([1, 2, 3]))
+
+
+def _rows_missing(folder):
+    lines = (folder / "trajectory.csv").read_text().splitlines()
+    (folder / "trajectory.csv").write_text("\n".join(lines[:-3]) + "\n")
+
+
+@pytest.mark.parametrize(
+    "damage, words",
+    [(_json_array, "solution.json is not a JSON object"), (_rows_missing, "trajectory.csv has 8 rows, solution.json says 10 nodes")],
+)
+def test_broken_guess_folders(tmp_path, capsys, guess, damage, words):
+    damage(guess)
+    line = refused(capsys, "predict", "--guess", str(guess), "--out", str(tmp_path / "out"))
+    assert line.startswith("optigait predict: error: --guess: result folder") and words in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["guess"]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["predict", "--guess", "GUESS", "--out", "afile/out"],
+        ["predict", "--out", "afile"],
+        ["track", "--out", "afile/deeper/out"],
+        ["study", "--out", "afile/study"],
+        ["model", "--out", "afile/model"],
+        ["animate", "GUESS", "--output", "afile/stick.gif"],
+    ],
+)
+def test_output_under_a_regular_file_is_refused_before_any_work(tmp_path, monkeypatch, capsys, no_work, argv):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("a file, not a folder\n")
+    (tmp_path / "GUESS").mkdir()
+    line = refused(capsys, *argv)
+    option = "--output" if "--output" in argv else "--out"
+    assert f"{option}: " in line and "afile" in line
+    assert (tmp_path / "afile").read_text() == "a file, not a folder\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["GUESS", "afile"] and not any((tmp_path / "GUESS").iterdir())
+
+
+def test_tracking_cache_under_a_regular_file_is_refused_before_any_work(tmp_path, monkeypatch, capsys, no_work):
+    (tmp_path / "afile").write_text("")
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "afile" / "cache"))
+    line = refused(capsys, "predict", "--out", str(tmp_path / "out"))
+    assert "OPTIGAIT_CACHE" in line and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ('costs = []\n', "costs: at least one cost is needed"),
+        ('costs = ["J2", "mine"]\n[[custom]]\nname = "mine"\np = 3.0\n[[custom]]\nname = "mine"\np = 5.0\n',
+         "custom.name: 'mine' is given 2 times"),
+    ],
+)
+def test_bad_study_files(tmp_path, capsys, no_work, text, words):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(text)
+    line = refused(capsys, "study", "--config", str(cfg), "--out", str(tmp_path / "out"))
+    assert f"--config: {words}" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
