@@ -9,14 +9,16 @@ import math
 
 SIGNIFICANT_DIGITS = 4
 
-# long words (statuses like Maximum_Iterations_Exceeded, task ids) may break anywhere, so a
-# wide table shrinks to the page instead of running off it
+# words in cells break at spaces, hyphens and underscores (Maximum_Iterations_Exceeded); on a
+# narrow screen they may break anywhere, so the widest table shrinks to the page instead of
+# running off it
 STYLE = (
     "body{font-family:sans-serif;max-width:1100px;margin:auto;padding:0 1em;line-height:1.35}"
     "table{border-collapse:collapse;font-size:12px;margin:0.5em 0;max-width:100%}"
-    "td,th{border:1px solid #bbb;padding:2px 6px;overflow-wrap:anywhere}"
+    "td,th{border:1px solid #bbb;padding:2px 6px}"
+    "@media (max-width:1000px){td,th{overflow-wrap:anywhere}}"
     "th{background:#eee;text-align:left;vertical-align:bottom}"
-    "td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    "td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"
     "figure{margin:1.5em 0}figure img{max-width:100%;height:auto}"
     "figcaption{font-size:13px;color:#333;margin-top:0.3em}"
     ".made{font-size:12px;color:#555}"
@@ -35,8 +37,9 @@ def number(v) -> str:
 
 
 def _td(v) -> str:
-    numeric = isinstance(v, (int, float)) and not isinstance(v, bool)
-    return f"<td class='num'>{html.escape(number(v))}</td>" if numeric else f"<td>{html.escape(number(v))}</td>"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return f"<td class='num'>{html.escape(number(v))}</td>"
+    return f"<td>{html.escape(number(v)).replace('_', '_<wbr>')}</td>"
 
 
 def table(rows: list[dict], columns: dict[str, str]) -> str:

@@ -1,40 +1,24 @@
 """The study through the real Dask path, on a coarse mesh with two costs."""
 
-import csv
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
+from optigait.study.tests.commands import SMALL, rows, study
 
-SMALL = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "J4"]\n'
-FAILING = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
-
-
-def study(*args, env=None, **kw):
-    e = dict(os.environ, OMP_NUM_THREADS="1", **(env or {}))
-    return subprocess.run([sys.executable, "-m", "optigait", "study", *args], capture_output=True, text=True, env=e, **kw)
-
-
-def rows(folder: Path) -> list[dict]:
-    with open(folder / "summary.csv") as fh:
-        return list(csv.DictReader(fh))
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    root = tmp_path_factory.mktemp("study")
-    cfg = root / "small.toml"
-    cfg.write_text(SMALL)
-    out = root / "run"
-    r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
-    return {"cfg": cfg, "out": out, "result": r, "root": root}
+FAILING = (
+    'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "sqrt"]\nguesses = ["tracking"]\n'
+    # tracking and J2 converge in about 200 iterations; p = 0.5 does not converge within 400
+    "max_iterations = 400\n"
+    '[[custom]]\nname = "sqrt"\np = 0.5\n'
+)
 
 
 def test_small_study_produces_summary_figures_and_report(small):
@@ -72,14 +56,20 @@ def test_rerun_skips_finished_solves(small):
 
 
 def test_killed_study_resumes_with_the_same_results(small):
+    """Killed while the J4 solves run; tracking and J2 were finished (copied from the small
+    study, which saves two solves: the rerun must give the same results all the same)."""
     out = small["root"] / "killed"
+    out.mkdir()
+    shutil.copy(small["out"] / "study.json", out)
+    for task in ("tracking", "J2-from-tracking"):
+        shutil.copytree(small["out"] / "solves" / task, out / "solves" / task)
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(small["cfg"]), "--out", str(out), "--workers", "2"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
         env=dict(os.environ, OMP_NUM_THREADS="1"),
     )
-    line = p.stdout.readline()  # the first finished solve (tracking)
-    assert "tracking" in line
+    assert "tracking" in p.stdout.readline() and "J2-from-tracking" in p.stdout.readline()
+    time.sleep(2.0)  # the two J4 solves are being built and solved
     os.killpg(p.pid, signal.SIGKILL)  # the whole process group: the study and its workers
     p.wait()
     done_before = sorted(d.name for d in (out / "solves").iterdir() if not d.name.startswith("."))
@@ -151,6 +141,7 @@ def test_bad_study_files(tmp_path, text, words):
 def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
     r = study("--config", str(small["cfg"]), "--out", str(tmp_path / "x"), "--scheduler", f"tcp://127.0.0.1:{_free_port()}")
     assert r.returncode == 2 and "--scheduler: cannot reach" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
     other = tmp_path / "other.toml"
     other.write_text(SMALL.replace("nodes = 25", "nodes = 30"))
     before = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
