@@ -18,6 +18,16 @@ def run(*args, cwd=None, env=None):
     return subprocess.run([sys.executable, "-m", "optigait", *args], capture_output=True, text=True, cwd=cwd, env=e)
 
 
+def in_process(capsys, *args) -> subprocess.CompletedProcess:
+    """``optigait ARGS`` through ``cli.main`` in this process: the same code as ``run``
+    without a new interpreter and model per command (a real process is tested above)."""
+    from optigait.cli import main
+
+    code = main(list(args))
+    out = capsys.readouterr()
+    return subprocess.CompletedProcess(["optigait", *args], code, out.out, out.err)
+
+
 def test_bad_input_from_a_real_process_is_one_line_and_exit_status_2(tmp_path):
     """The cases themselves are in test_bad_input (in-process); this one runs the installed
     entry point end to end."""
@@ -82,7 +92,7 @@ def _copy(src: Path, dst: Path) -> Path:
     return dst
 
 
-def test_guess_from_another_model_or_corrupt_is_refused(tmp_path, solved):
+def test_guess_from_another_model_or_corrupt_is_refused(tmp_path, solved, capsys):
     other = _copy(solved["track"], tmp_path / "other")
     meta = json.loads((other / "solution.json").read_text())
     meta["model"]["digest"] = "0123456789abcdef"
@@ -92,7 +102,7 @@ def test_guess_from_another_model_or_corrupt_is_refused(tmp_path, solved):
     (corrupt / "trajectory.csv").write_text("\n".join(text[:10] + [text[10][:40]]) + "\n")
     for folder, words in ((other, "other model parameters"), (corrupt, "corrupt")):
         out = tmp_path / f"out-{folder.name}"
-        r = run("predict", "--guess", str(folder), "--out", str(out))
+        r = in_process(capsys, "predict", "--guess", str(folder), "--out", str(out))
         assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr
         assert not out.exists()
 
@@ -101,30 +111,30 @@ def test_ctrl_c_leaves_no_half_written_result(tmp_path, solved):
     out = tmp_path / "out"
     env = dict(os.environ, OMP_NUM_THREADS="1")
     p = subprocess.Popen(
-        [sys.executable, "-m", "optigait", "predict", "--guess", str(solved["track"]), "--out", str(out)],
+        # 25 nodes: the interruption does not depend on the mesh, and the NLP builds faster
+        [sys.executable, "-m", "optigait", "predict", "--guess", str(solved["track"]), "--nodes", "25", "--out", str(out)],
         stderr=subprocess.PIPE, text=True, env=env,
     )
-    seen = ""
-    while "iteration    5" not in seen:
-        ch = p.stderr.read(1)
-        assert ch, f"solver ended before it could be interrupted: {seen[-300:]}"
-        seen += ch
+    first = p.stderr.readline()  # not a terminal: a progress line as IPOPT starts, then every 5 s
+    assert "iteration    0" in first, first
+    time.sleep(0.5)
     p.send_signal(signal.SIGINT)
-    p.stderr.read()
-    assert p.wait(timeout=60) == 130
+    rest = p.stderr.read()
+    assert p.wait(timeout=60) == 130, rest
+    assert "Traceback" not in rest and rest.strip().splitlines()[-1] == "optigait predict: interrupted"
     assert not out.exists()
     assert not any(tmp_path.iterdir())  # no temporary folder left behind either
 
 
-def test_predict_json_export_plot_animate_verify(tmp_path, solved):
+def test_predict_json_export_plot_animate_verify(tmp_path, solved, capsys):
     out = tmp_path / "J3"
-    r = run("predict", "--cost", "J3", "--guess", str(solved["J2"]), "--out", str(out), "--json", "--quiet")
+    r = in_process(capsys, "predict", "--cost", "J3", "--guess", str(solved["J2"]), "--out", str(out), "--json", "--quiet")
     assert r.returncode == 0, r.stderr
     meta = json.loads(r.stdout)
     assert meta["converged"] is True and meta["problem"]["costs"][0]["name"] == "J3"
     assert (out / "figures" / "angles_grf.png").is_file()
 
-    r = run("export", str(out), "--mot")
+    r = in_process(capsys, "export", str(out), "--mot")
     assert r.returncode == 0, r.stderr
     lines = (out / "kinematics.mot").read_text().splitlines()
     assert lines[0] == "optigait_kinematics" and "endheader" in lines
@@ -134,20 +144,20 @@ def test_predict_json_export_plot_animate_verify(tmp_path, solved):
     grf = (out / "grf.mot").read_text()
     assert "ground_force_vy" in grf and "1_ground_force_vy" in grf
 
-    r = run("verify", str(out))
+    r = in_process(capsys, "verify", str(out))
     assert r.returncode == 0 and "consistent" in r.stdout
     assert json.loads((out / "verification.json").read_text())["consistent"] is True
 
-    r = run("animate", str(out))
+    r = in_process(capsys, "animate", str(out))
     assert r.returncode == 0 and (out / "stick_figure.gif").stat().st_size > 10_000
-    r = run("plot", str(out))
+    r = in_process(capsys, "plot", str(out))
     assert r.returncode == 0
 
 
-def test_non_converged_solve_is_marked_everywhere(tmp_path, solved):
+def test_non_converged_solve_is_marked_everywhere(tmp_path, solved, capsys):
     out = tmp_path / "short"
-    r = run("predict", "--cost", "J2", "--guess", str(solved["J2"]), "--out", str(out), "--quiet", "--json",
-            "--tol", "1e-12", "--max-iter", "3")
+    r = in_process(capsys, "predict", "--cost", "J2", "--guess", str(solved["J2"]), "--out", str(out), "--quiet", "--json",
+                   "--tol", "1e-12", "--max-iter", "3", "--nodes", "25")
     assert r.returncode == 1
     meta = json.loads(r.stdout)
     assert meta["converged"] is False and meta["status"] == "Maximum_Iterations_Exceeded"

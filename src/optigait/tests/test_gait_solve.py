@@ -71,17 +71,21 @@ def test_result_files_round_trip(model, solved, tmp_path):
     assert sol.states.shape == (51, 50)
 
 
-def test_forward_simulation_reproduces_the_solution(model, solved):
-    sol = load_solution(solved["J2"], model)
-    v = verify(model, sol)
+@pytest.fixture(scope="module")
+def verified(model, solved):
+    """The forward simulation of the J2 solution, shared (it is the slow part of these tests)."""
+    return verify(model, load_solution(solved["J2"], model))
+
+
+def test_forward_simulation_reproduces_the_solution(verified):
+    v = verified
     assert v.success and v.consistent
     assert v.one_step_max_deg < 1.0
     assert v.rms_joint_angle_deg < 15.0  # open loop over a half cycle: walking is unstable
 
 
-def test_verification_catches_a_corrupted_solution(model, solved):
-    sol = load_solution(solved["J2"], model)
-    v_good = verify(model, sol)
+def test_verification_catches_a_corrupted_solution(model, solved, verified):
+    v_good = verified
     # a state trajectory that the controls cannot have produced: 3 deg more knee flexion mid-stance
     bent = load_solution(solved["J2"], model)
     bent.states[20:31, model.state_names.index("knee_r")] -= np.radians(3.0)
