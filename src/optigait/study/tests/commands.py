@@ -2,11 +2,19 @@
 
 import csv
 import os
+import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
-SMALL = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "J4"]\n'
+from optigait.study.config import config_from_dict
+from optigait.study.runner import prepare_folder
+
+# every solve of these studies converges in 215 iterations or fewer; one setting for all of
+# them, so that their tracking and J2 solves have the same task digest and can be shared
+SETTINGS = "nodes = 25\ntolerance = 1e-4\nmax_iterations = 400\n"
+SMALL = SETTINGS + 'costs = ["J2", "J4"]\n'
 
 
 def study(*args, env=None, **kw):
@@ -17,3 +25,11 @@ def study(*args, env=None, **kw):
 def rows(folder: Path) -> list[dict]:
     with open(folder / "summary.csv") as fh:
         return list(csv.DictReader(fh))
+
+
+def seed(folder: Path, config_text: str, source: Path, tasks: tuple[str, ...]) -> None:
+    """A study folder for ``config_text`` holding finished solves copied from another study of
+    the same settings: what the study itself leaves after finishing those tasks."""
+    prepare_folder(folder, config_from_dict(tomllib.loads(config_text)))
+    for task in tasks:
+        shutil.copytree(source / "solves" / task, folder / "solves" / task)

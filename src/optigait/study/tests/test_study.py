@@ -1,7 +1,6 @@
 """The study through the real Dask path, on a coarse mesh with two costs."""
 
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -11,14 +10,11 @@ import time
 import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
-from optigait.study.tests.commands import SMALL, rows, study
+from optigait.study.tests.commands import SETTINGS, SMALL, rows, seed, study
 
-FAILING = (
-    'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "sqrt"]\nguesses = ["tracking"]\n'
-    # tracking and J2 converge in about 200 iterations; p = 0.5 does not converge within 400
-    "max_iterations = 400\n"
-    '[[custom]]\nname = "sqrt"\np = 0.5\n'
-)
+# p = 0.5 does not converge within the iteration limit
+FAILING = SETTINGS + 'costs = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
+SHARED = ("tracking", "J2-from-tracking")  # solved by the small study with the same settings
 
 
 def test_small_study_produces_summary_figures_and_report(small):
@@ -59,10 +55,7 @@ def test_killed_study_resumes_with_the_same_results(small):
     """Killed while the J4 solves run; tracking and J2 were finished (copied from the small
     study, which saves two solves: the rerun must give the same results all the same)."""
     out = small["root"] / "killed"
-    out.mkdir()
-    shutil.copy(small["out"] / "study.json", out)
-    for task in ("tracking", "J2-from-tracking"):
-        shutil.copytree(small["out"] / "solves" / task, out / "solves" / task)
+    seed(out, SMALL, small["out"], SHARED)
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(small["cfg"]), "--out", str(out), "--workers", "2"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
@@ -89,7 +82,9 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
+def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
+    """Tracking and J2 are taken from the small study (same settings); the failing solve
+    runs on the external workers."""
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
@@ -104,6 +99,7 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
         cfg = tmp_path / "failing.toml"
         cfg.write_text(FAILING)
         out = tmp_path / "run"
+        seed(out, FAILING, small["out"], SHARED)
         r = study("--config", str(cfg), "--out", str(out), "--scheduler", addr, timeout=600)
     finally:
         for p in procs:
@@ -117,7 +113,7 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
     assert table["J2-from-tracking"]["converged"] == "True"
     report = (out / "report.html").read_text()
     assert "Failed or not converged, never used as a result: sqrt-from-tracking" in report
-    assert "NOT CONVERGED" in r.stdout
+    assert "NOT CONVERGED" in r.stdout and r.stdout.count("finished earlier") == len(SHARED)
 
 
 @pytest.mark.parametrize(
