@@ -132,3 +132,9 @@ def test_bad_study_files(tmp_path, capsys, no_work, text, words):
     line = refused(capsys, "study", "--config", str(cfg), "--out", str(tmp_path / "out"))
     assert f"--config: {words}" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_plot_refuses_a_file_where_its_figures_folder_goes(tmp_path, capsys, no_work):
+    (tmp_path / "figures").write_text("not a folder\n")
+    line = refused(capsys, "plot", str(tmp_path))
+    assert "DIR/figures" in line and (tmp_path / "figures").read_text() == "not a folder\n"
