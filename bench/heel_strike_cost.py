@@ -1,9 +1,10 @@
-"""Measurement: what a soft heel strike costs under Eq. 9. For each cost, start from the kept
-solution of a study (folder of one variant) and solve again with each foot's vertical GRF
-limited to --max-grf body weights; print the objective against the unconstrained optimum and
-how the foot meets the ground in both.
+"""Measurement: what a soft landing costs under Eq. 9. For each cost, solve from the same
+guess as a study solve (--from tracking: the tracking solution, which lands heel first; or
+--from kept) with each foot's vertical GRF limited to --max-grf body weights, and print the
+objective against the unconstrained solve from that guess and how the foot meets the ground
+in both.
 
-    .venv/bin/python bench/heel_strike_cost.py STUDY_OR_VARIANT_FOLDER [--costs J2,J3,J4,J8] [--max-grf 1.3]
+    .venv/bin/python bench/heel_strike_cost.py STUDY_OR_VARIANT_FOLDER [--costs J2,J3,J4,J8] [--max-grf 1.3] [--from tracking|kept]
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ def main() -> None:
     ap.add_argument("--costs", default="J2,J3,J4,J8")
     ap.add_argument("--max-grf", type=float, default=1.3)
     ap.add_argument("--study", help="study folder holding study.json (default: folder or its grandparent)")
+    ap.add_argument("--from", dest="start", choices=("tracking", "kept"), default="tracking")
     args = ap.parse_args()
     folder = Path(args.folder)
     study = Path(args.study) if args.study else next(p for p in (folder, folder.parent.parent) if (p / "study.json").is_file())
@@ -43,16 +45,20 @@ def main() -> None:
     variant = folder.name if folder != study else "baseline"
     model = config.model(variant)
     settings = config.settings()
-    with open(folder / "summary.csv") as fh:
-        kept = {r["cost"]: r["task"] for r in csv.DictReader(fh) if r["kept"] == "True"}
-    print(f"variant {variant}; limit {args.max_grf} BW on each foot's vertical GRF")
+    kept = {}
+    if args.start == "kept":  # summary.csv is written with the study's report
+        with open(folder / "summary.csv") as fh:
+            kept = {r["cost"]: r["task"] for r in csv.DictReader(fh) if r["kept"] == "True"}
+    print(f"variant {variant}; limit {args.max_grf} BW on each foot's vertical GRF; guess: {args.start}")
     print(f"{'solve':14s} {'conv':5s} {'objective':>11s} {'impact':>6s} {'peak':>6s} {'foot@IC':>7s} {'pattern':10s} "
           f"{'flat ms':>7s} {'TA@IC':>5s} {'knee':>5s} {'lean':>5s}")
     for cost in args.costs.split(","):
-        free = load_solution(folder / "solves" / kept[cost], model)
+        task = kept[cost] if args.start == "kept" else f"{cost}-from-tracking"
+        free = load_solution(folder / "solves" / task, model)
+        guess = free if args.start == "kept" else load_solution(folder / "solves" / "tracking", model)
         print(_line(f"{cost} free", free, gait_metrics(model, free)), flush=True)
-        limited = solve_gait(model, [family_cost(cost)], settings, guess_from_solution(free, settings), progress=None,
-                             max_vertical_grf_bw=args.max_grf, guess_description=f"kept {cost} of {folder}")
+        limited = solve_gait(model, [family_cost(cost)], settings, guess_from_solution(guess, settings), progress=None,
+                             max_vertical_grf_bw=args.max_grf, guess_description=f"{args.start} of {folder}")
         print(_line(f"{cost} <= {args.max_grf:g} BW", limited, gait_metrics(model, limited)) +
               f"   objective x{limited.meta['objective'] / free.meta['objective']:.3f}", flush=True)
 

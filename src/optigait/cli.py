@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -57,6 +58,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
 
+    out = _out_folder(args.out)
     model = _load_model(args, symmetric=False)
     print(model.summary())
     t0 = time.perf_counter()
@@ -68,7 +70,6 @@ def cmd_model(args: argparse.Namespace) -> int:
         f"hip height {st.x[1]:.3f} m, knee {np.degrees(st.x[4]):.1f} deg, ankle {np.degrees(st.x[5]):.1f} deg; "
         f"vertical GRF {vertical:.2f} N = {vertical / model.params.body_weight:.5f} body weights"
     )
-    out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     files = [save_standing_figure(model, st.x, out / "standing.png", grf=vertical)]
     if not args.no_isometric:
@@ -101,36 +102,55 @@ def _settings(args: argparse.Namespace):
 
 
 def _costs(args: argparse.Namespace):
-    from .problem.costs import COST_FAMILY, CostError, Effort, family_cost
+    from .problem.costs import CostError, Effort, family_cost
 
     try:
+        family = family_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
         if args.p is not None or args.weighting is not None:
-            base_p, base_w = COST_FAMILY.get(args.cost, (None, "unit")) if args.cost else (None, "unit")
-            p = args.p if args.p is not None else base_p
-            if p is None:
-                raise CostError("--p: give an exponent with --weighting, or a --cost of J1..J8")
-            weighting = args.weighting or base_w
+            p = args.p if args.p is not None else family.exponent
+            weighting = args.weighting or family.weighting
             return [Effort(exponent=p, weighting=weighting, name=f"p{p:g}_{weighting}")]
-        return [family_cost(args.cost)]
+        return [family]
     except CostError as exc:
         msg = str(exc)
         raise UsageError(msg if msg.startswith("--") else f"--{msg}") from None
 
 
-def _load_result(folder: str, model, same_parameters: bool = True, option: str = ""):
+def _load_result(folder: str, model, option: str = "DIR", same_parameters: bool = True):
     from .results import SolutionError, load_solution
 
     try:
         return load_solution(folder, model, same_parameters=same_parameters)
     except SolutionError as exc:
-        raise UsageError(f"{option}{exc}") from None
+        raise UsageError(f"{option}: {exc}") from None
 
 
-def _out_folder(path: str) -> Path:
+def _out_folder(path: str | Path, option: str = "--out") -> Path:
+    """A folder to create or fill, checked before any work: a solve must not run for minutes
+    and then find that its result cannot be written."""
     out = Path(path)
     if out.exists() and not out.is_dir():
-        raise UsageError(f"--out: '{out}' exists and is not a folder")
+        raise UsageError(f"{option}: '{out}' exists and is not a folder")
+    _creatable(out.parent, out, option)
     return out
+
+
+def _out_file(path: str | Path, option: str) -> Path:
+    out = Path(path)
+    if out.is_dir():
+        raise UsageError(f"{option}: '{out}' is a folder, not a file")
+    _creatable(out.parent, out, option)
+    return out
+
+
+def _creatable(parent: Path, target: Path, option: str) -> None:
+    existing = parent
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise UsageError(f"{option}: cannot create '{target}': '{existing}' is a file")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
 def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
@@ -167,9 +187,9 @@ def cmd_track(args: argparse.Namespace) -> int:
     Winter's data is the default guess for predictions."""
     from .pipeline import track
 
+    out = _out_folder(args.out)
     model = _load_model(args)
     settings = _settings(args)
-    out = _out_folder(args.out)
     speed = args.speed if args.speed_given else None
     data = _gait_data(args, model, speed) if args.data else None
     if args.data is None and (args.map or args.cycle_duration is not None):
@@ -191,11 +211,14 @@ def _gait_data(args: argparse.Namespace, model, speed: float | None):
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
-    from .pipeline import cached_tracking, guess_from_solution, solve_gait
+    from .pipeline import cache_dir, cached_tracking, guess_from_solution, solve_gait
 
     from .problem.costs import CostError
     from .problem.gait import check_max_grf
 
+    out = _out_folder(args.out)
+    if not args.guess:
+        _out_folder(cache_dir(), "OPTIGAIT_CACHE (the tracking cache)")
     model = _load_model(args)
     settings = _settings(args)
     costs = _costs(args)
@@ -203,11 +226,10 @@ def cmd_predict(args: argparse.Namespace) -> int:
         check_max_grf(args.max_grf)
     except CostError as exc:
         raise UsageError(f"--{exc}") from None
-    out = _out_folder(args.out)
     progress = None if args.quiet else sys.stderr
     if args.guess:
         # a solution of another variant is only a starting point: allowed, and recorded
-        guess_sol = _load_result(args.guess, model, same_parameters=False, option="--guess: ")
+        guess_sol = _load_result(args.guess, model, "--guess", same_parameters=False)
         description = f"result folder {args.guess}"
         if guess_sol.meta.get("model", {}).get("digest") != model.params.digest():
             description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {guess_sol.meta.get('model', {}).get('digest')})"
@@ -225,9 +247,9 @@ def cmd_predict(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from .plots.gait import save_solution_figures
 
+    folder = _out_folder(Path(args.dir) / "figures", "DIR/figures")
     model = _load_model(args)
     sol = _load_result(args.dir, model)
-    folder = Path(args.dir) / "figures"
     folder.mkdir(exist_ok=True)
     for f in save_solution_figures(model, sol, folder):
         print(f"wrote {f}")
@@ -237,9 +259,9 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_animate(args: argparse.Namespace) -> int:
     from .plots.animate import animate
 
+    path = _out_file(args.output, "--output") if args.output else Path(args.dir) / "stick_figure.gif"
     model = _load_model(args)
     sol = _load_result(args.dir, model)
-    path = Path(args.output) if args.output else Path(args.dir) / "stick_figure.gif"
     print(f"wrote {animate(model, sol, path)}")
     return 0
 
@@ -301,22 +323,22 @@ def cmd_study(args: argparse.Namespace) -> int:
         if not marker.is_file():
             raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
         config = config_from_dict(json.loads(marker.read_text())["config"])
-        print(f"wrote {_study_report(folder, config)}")
+        print(f"wrote {_study_report(folder, config, command=_command_line(args))}")
         return 0
+    folder = _out_folder(args.out)
     try:
         config = load_config(args.config)
     except StudyConfigError as exc:
         raise UsageError(f"--config: {exc}") from None
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be >= 1, got {args.workers}")
-    folder = Path(args.out)
     t0 = time.perf_counter()
     try:
         run_study(config, folder, scheduler=args.scheduler, workers=args.workers)
     except StudyError as exc:
         raise UsageError(str(exc)) from None
     wall = time.perf_counter() - t0
-    report = _study_report(folder, config, wall)
+    report = _study_report(folder, config, wall, command=_command_line(args))
     missing = []
     for name in config.variant_names:
         rows = read_rows(variant_folder(folder, config, name), config, name)
@@ -329,13 +351,17 @@ def cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
-def _study_report(folder: Path, config, wall: float | None = None) -> Path:
+def _study_report(folder: Path, config, wall: float | None = None, command: str | None = None) -> Path:
     from .study.report import build_report
     from .study.sensitivity import build_variant_report
 
     if config.variants:
-        return build_variant_report(folder, config, wall_time_s=wall)
-    return build_report(folder, config, wall_time_s=wall)
+        return build_variant_report(folder, config, wall_time_s=wall, command=command)
+    return build_report(folder, config, wall_time_s=wall, command=command)
+
+
+def _command_line(args: argparse.Namespace) -> str:
+    return shlex.join(["optigait", *args.argv])
 
 
 class _SpeedAction(argparse.Action):
@@ -345,7 +371,7 @@ class _SpeedAction(argparse.Action):
 
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--params", help="model parameter file (TOML); default: the packaged gait2d 2010 model")
+    p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
     p.add_argument("--variant", metavar="FILE", help="variant file (TOML: name, [set] table of parameter overrides)")
     p.add_argument(
         "--set", action="append", metavar="NAME=VALUE",
@@ -354,21 +380,21 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None) -> None:
-    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help="average walking speed [m/s] (default 1.1)")
-    p.add_argument("--nodes", type=int, default=50, help="collocation nodes over the half cycle (default 50, at least 5)")
-    p.add_argument("--scheme", default="euler", help="transcription: euler (default) or midpoint")
-    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance (default 1e-6)")
-    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit (default 3000)")
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, speed_default: str = "%(default)s m/s") -> None:
+    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help=f"average walking speed [m/s] (default {speed_default})")
+    p.add_argument("--nodes", type=int, default=50, help="mesh: collocation intervals over the half cycle [count], at least 5 (default %(default)s)")
+    p.add_argument("--scheme", default="euler", help="transcription: euler or midpoint (default %(default)s)")
+    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance [1; the objective is scaled to 1 at the guess] (default %(default)s)")
+    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit [iterations] (default %(default)s)")
     p.add_argument(
         "--tracking-effort-weight", type=float, default=TRACKING_EFFORT_WEIGHT,
-        help=f"weight of the p = 2 effort term in the tracking problem (default {TRACKING_EFFORT_WEIGHT:g})",
+        help="weight of the p = 2 effort term in the tracking problem [1] (default %(default)s)",
     )
     _add_model_options(p)
-    p.add_argument("--out", required=out_default is None, default=out_default, help="result folder")
-    p.add_argument("--quiet", action="store_true", help="no live progress line")
-    p.add_argument("--json", action="store_true", help="print solution.json to standard output")
-    p.add_argument("--no-figures", action="store_true", help="do not draw figures")
+    p.add_argument("--out", required=out_default is None, default=out_default, help="result folder (required)")
+    p.add_argument("--quiet", action="store_true", help="no progress output (default: progress on standard error)")
+    p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
+    p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
     p.set_defaults(speed_given=False)
 
 
@@ -390,13 +416,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--data", nargs="+", metavar="FILE", help="gait data to track instead of Winter's: OpenSim .mot/.sto or CSV, one time column")
     p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed")
     p.add_argument("--cycle-duration", type=float, help="gait cycle duration [s] (default: the time the data span)")
-    _add_solve_options(p, out_default=None)
+    _add_solve_options(p, out_default=None, speed_default="Winter's speed and cycle time; with --speed the duration is free")
     p.set_defaults(func=cmd_track)
 
     p = sub.add_parser("predict", help="predict gait from an optimality principle")
-    p.add_argument("--cost", default="J4", help="cost of the paper's family J1..J8 (default J4)")
-    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 (> 0)")
-    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8 (default %(default)s)")
+    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
+    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
     p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
     p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
     _add_solve_options(p, out_default=None)
@@ -434,7 +460,9 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
+    args.argv = argv
     try:
         return args.func(args)
     except UsageError as exc:

@@ -23,7 +23,7 @@ from .problem.gait_data import GaitData
 from .problem.guess import data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
-from .solve import SolveResult, solve
+from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory
 
 DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
@@ -98,11 +98,14 @@ def solve_gait(
 ) -> Solution:
     """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit;
     ``max_vertical_grf_bw``: an optional limit on each foot's vertical GRF."""
-    problem = GaitProblem(
-        model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw
-    )
-    transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
-    result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
+    with deferred_interrupt():
+        problem = GaitProblem(
+            model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw
+        )
+        check_interrupt()
+        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
+        check_interrupt()
+        result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
     return to_solution(model, problem, settings, result, guess_description, kind)
 
 
@@ -156,9 +159,11 @@ def track(
     s = tracking_settings(settings, speed, w)
     lo, hi = s.duration_bounds
     duration = min(max(w.cycle_duration / 2.0, lo), hi)
-    guess = data_guess(model, s.nodes, s.speed, duration, w)
     description = f"{w.source} mean kinematics"
-    return solve_gait(model, tracking_cost(w, s.tracking_effort_weight), s, guess, None, progress, "track ", description, kind="track")
+    with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
+        guess = data_guess(model, s.nodes, s.speed, duration, w)
+        check_interrupt()
+        return solve_gait(model, tracking_cost(w, s.tracking_effort_weight), s, guess, None, progress, "track ", description, kind="track")
 
 
 def cache_dir() -> Path:

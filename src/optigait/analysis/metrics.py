@@ -26,7 +26,7 @@ class GaitMetrics:
     peak_knee_flexion_whole_stance_deg: float  # the same over all of stance, pre-swing flexion included
     peak_vasti_activation: float
     foot_angle_at_contact_deg: float  # sole (heel to toe) against the ground at initial contact, + toe up
-    contact_pattern: str  # heel-first, flat or toe-first: which half of the sole is loaded at initial contact
+    contact_pattern: str  # heel-first, flat or toe-first: which half of the sole is loaded at initial contact (none: no stance)
     contact_to_foot_flat_ms: float  # from initial contact until the front of the sole is loaded too (0: lands flat or toe-first)
     impact_peak_time_ms: float  # from initial contact to the first vertical GRF peak
     peak_tibialis_ant_activation_at_contact: float  # within AROUND_CONTACT_PCT of the cycle either side of contact
@@ -99,6 +99,10 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
 def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list[int]) -> dict:
     """How the right foot meets the ground: sole angle and loaded half of the sole at the
     first stance sample, time to foot-flat and to the impact peak, tibialis anterior activity."""
+    if run.size == 0:  # the foot never touches the ground
+        nan = float("nan")
+        keys = ("foot_angle_at_contact_deg", "contact_to_foot_flat_ms", "impact_peak_time_ms", "peak_tibialis_ant_activation_at_contact")
+        return {**{k: nan for k in keys}, "contact_pattern": "none"}
     n = full.states.shape[0] - 1
     dt = full.duration / n
     first = int(run[0])

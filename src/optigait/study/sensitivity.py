@@ -15,8 +15,10 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..atomic import atomic_file, write_text
+from . import html as html_parts
+from . import report_text
 from .config import StudyConfig
-from .report import _img, _table, build_report
+from .report import _png, build_report
 from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2, write_rows
 from .tasks import VARIANTS, variant_folder
 
@@ -125,11 +127,13 @@ def _verdicts(rows: list[dict], corr: dict[str, float | None], config: StudyConf
     return lines
 
 
-def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None) -> Path:
+def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None, command: str | None = None) -> Path:
     """Every variant's own report, variants.csv, the dependence figure and the top-level report."""
+    from ..pipeline import versions
+
     folder = Path(folder)
     for name in config.variant_names:
-        build_report(variant_folder(folder, config, name), config, variant=name)
+        build_report(variant_folder(folder, config, name), config, command=command, variant=name)
     rows, corr = variant_rows(folder, config)
     write_variants_csv(folder, rows)
     fig = dependence_figure(rows, config.costs)
@@ -138,25 +142,27 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
     for ext in ("png", "svg"):
         with atomic_file(figures / f"variants_dependence.{ext}", suffix=f".{ext}") as tmp:
             fig.savefig(tmp, dpi=90)
-    cols = ["variant", "cost", "peak_stance_knee_flexion_deg", "agrees_with_paper", "impact_peak_grf_bw", "foot_angle_at_contact_deg",
-            "contact_pattern", "contact_to_foot_flat_ms", "trunk_lean_mean_deg", "peak_vasti_activation", "converged_solves"]
     overrides = [{"variant": v.name, "overrides": "; ".join(f"{o.path} = {o.text}" for o in v.overrides), "description": v.description}
                  for v in config.variants]
     links = "".join(
         f"<li><a href='{VARIANTS}/{html.escape(n)}/report.html'>{html.escape(n)}</a></li>" for n in config.variant_names
     )
     timing = f"<p>Study wall time {wall_time_s:.0f} s.</p>" if wall_time_s else ""
+    caption = (
+        "Stance knee flexion (left; dashed: the paper's 20 deg) and impact peak of the vertical GRF "
+        f"(right, body weights; dashed: {IMPACT_LIMIT_BW} BW) of the kept solution of each cost, one line per variant."
+    )
     parts = [
-        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>optigait variant study</title>",
-        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;font-size:12px}"
-        "td,th{border:1px solid #bbb;padding:2px 6px}img{max-width:100%}</style></head><body>",
+        "<!DOCTYPE html><html><head><meta charset='utf-8'>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'><title>optigait variant study</title>",
+        f"<style>{html_parts.STYLE}</style></head><body>",
         "<h1>optigait: the paper's protocol over model variants</h1>",
+        f"<p class='made'>{html.escape(report_text.made_with(versions(), command))}</p>",
         timing,
-        "<h2>Variants</h2>" + _table(overrides, ["variant", "overrides", "description"]) if overrides else "",
+        "<h2>Variants</h2>" + html_parts.table(overrides, report_text.OVERRIDE_COLUMNS) if overrides else "",
         "<h2>What the finding depends on</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows, corr, config)) + "</ul>",
-        _table(rows, cols),
-        f"<figure>{_img(fig)}<figcaption>Stance knee flexion (left; dashed: the paper's 20 deg) and impact peak of the vertical GRF "
-        f"(right; dashed: {IMPACT_LIMIT_BW} BW) of the kept solution of each cost, one line per variant.</figcaption></figure>",
+        html_parts.table(rows, report_text.VARIANT_COLUMNS),
+        html_parts.figure(_png(fig), caption),
         f"<h2>Each variant's own report</h2><ul>{links}</ul>",
         "</body></html>",
     ]

@@ -3,40 +3,24 @@
 import csv
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
 import time
-from pathlib import Path
+import tomllib
 
 import numpy as np
 import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
+from optigait.study.runner import prepare_folder
+from optigait.study.tests.commands import SETTINGS, SMALL, rows, seed, study
 
-SMALL = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "J4"]\n'
-FAILING = 'nodes = 25\ntolerance = 1e-4\ncosts = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
-
-
-def study(*args, env=None, **kw):
-    e = dict(os.environ, OMP_NUM_THREADS="1", **(env or {}))
-    return subprocess.run([sys.executable, "-m", "optigait", "study", *args], capture_output=True, text=True, env=e, **kw)
-
-
-def rows(folder: Path) -> list[dict]:
-    with open(folder / "summary.csv") as fh:
-        return list(csv.DictReader(fh))
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    root = tmp_path_factory.mktemp("study")
-    cfg = root / "small.toml"
-    cfg.write_text(SMALL)
-    out = root / "run"
-    r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
-    return {"cfg": cfg, "out": out, "result": r, "root": root}
+# p = 0.5 does not converge within the iteration limit
+FAILING = SETTINGS + 'costs = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
+SHARED = ("tracking", "J2-from-tracking")  # solved by the small study with the same settings
 
 
 def test_small_study_produces_summary_figures_and_report(small):
@@ -74,14 +58,17 @@ def test_rerun_skips_finished_solves(small):
 
 
 def test_killed_study_resumes_with_the_same_results(small):
+    """Killed while the J4 solves run; tracking and J2 were finished (copied from the small
+    study, which saves two solves: the rerun must give the same results all the same)."""
     out = small["root"] / "killed"
+    seed(out, SMALL, small["out"], SHARED)
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(small["cfg"]), "--out", str(out), "--workers", "2"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
         env=dict(os.environ, OMP_NUM_THREADS="1"),
     )
-    line = p.stdout.readline()  # the first finished solve (tracking)
-    assert "tracking" in line
+    assert "tracking" in p.stdout.readline() and "J2-from-tracking" in p.stdout.readline()
+    time.sleep(2.0)  # the two J4 solves are being built and solved
     os.killpg(p.pid, signal.SIGKILL)  # the whole process group: the study and its workers
     p.wait()
     done_before = sorted(d.name for d in (out / "solves").iterdir() if not d.name.startswith("."))
@@ -101,7 +88,9 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
+def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
+    """Tracking and J2 are taken from the small study (same settings); the failing solve
+    runs on the external workers."""
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
@@ -116,6 +105,7 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
         cfg = tmp_path / "failing.toml"
         cfg.write_text(FAILING)
         out = tmp_path / "run"
+        seed(out, FAILING, small["out"], SHARED)
         r = study("--config", str(cfg), "--out", str(out), "--scheduler", addr, timeout=600)
     finally:
         for p in procs:
@@ -129,7 +119,7 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path):
     assert table["J2-from-tracking"]["converged"] == "True"
     report = (out / "report.html").read_text()
     assert "Failed or not converged, never used as a result: sqrt-from-tracking" in report
-    assert "NOT CONVERGED" in r.stdout
+    assert "NOT CONVERGED" in r.stdout and r.stdout.count("finished earlier") == len(SHARED)
 
 
 @pytest.mark.parametrize(
@@ -157,6 +147,7 @@ def test_bad_study_files(tmp_path, text, words):
 def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
     r = study("--config", str(small["cfg"]), "--out", str(tmp_path / "x"), "--scheduler", f"tcp://127.0.0.1:{_free_port()}")
     assert r.returncode == 2 and "--scheduler: cannot reach" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
     other = tmp_path / "other.toml"
     other.write_text(SMALL.replace("nodes = 25", "nodes = 30"))
     before = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
@@ -178,9 +169,7 @@ def test_defaults_are_the_papers_protocol():
         config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
 
 
-VARIANTS = '''nodes = 20
-tolerance = 1e-4
-costs = ["J2"]
+VARIANTS = SETTINGS + '''costs = ["J2"]
 guesses = ["tracking"]
 [[variants]]
 name = "knee-minus5"
@@ -189,20 +178,28 @@ name = "knee-minus5"
 '''
 
 
-def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path):
+def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path, small):
     cfg = tmp_path / "variants.toml"
     cfg.write_text(VARIANTS)
     out = tmp_path / "run"
+    # the baseline's solves are the small study's (same settings, same model): only the
+    # variant is solved here, and killed after its first solve
+    prepare_folder(out, config_from_dict(tomllib.loads(VARIANTS)))
+    for task in SHARED:
+        shutil.copytree(small["out"] / "solves" / task, out / "variants" / "baseline" / "solves" / task)
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(cfg), "--out", str(out), "--workers", "2"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
         env=dict(os.environ, OMP_NUM_THREADS="1"),
     )
-    assert "tracking" in p.stdout.readline()  # a first finished solve, then the kill
+    for line in p.stdout:
+        if "finished earlier" not in line:
+            break
+    assert "knee-minus5/tracking" in line and "converged" in line
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
     done = [d for d in (out / "variants").glob("*/solves/*") if not d.name.startswith(".")]
-    assert 1 <= len(done) < 4
+    assert len(done) == 3
     r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
     assert r.returncode == 0, r.stderr
     assert r.stdout.count("finished earlier") == len(done)
