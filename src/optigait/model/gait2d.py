@@ -111,7 +111,7 @@ class Model:
 
     # ----------------------------------------------------------------- expressions
     def _build(self) -> None:
-        p, opt, m = self.params, self.options, self.muscle
+        p, m = self.params, self.muscle
         x = ca.SX.sym("x", self.nx)
         xdot = ca.SX.sym("xdot", self.nx)
         u = ca.SX.sym("u", self.nu)
@@ -119,35 +119,10 @@ class Model:
         q, qd, lce, a = x[sl["q"]], x[sl["qdot"]], x[sl["lce"]], x[sl["a"]]
         qdd = xdot[sl["qdot"]]
         sk = Skeleton(p, q)
-        phi, phidot = q[3:9], qd[3:9]
-
-        lmt = m.l0 - ca.mtimes(m.moment_arms, phi)
-        f_see = m.f_max * mus.see_force(lmt, lce, m)  # N
-        m_muscle = ca.mtimes(m.moment_arms.T, f_see) if opt.muscles else ca.SX.zeros(6)
-        m_passive = ca.vertcat(*[passive_moment(phi[i], phidot[i], p.joints[j.rsplit("_", 1)[0]]) for i, j in enumerate(JOINTS)])
-        if not opt.passive_joints:
-            m_passive = ca.SX.zeros(6)
+        lmt, f_see, m_muscle, m_passive = self._joint_moments(q, qd, lce)
         moments = m_muscle + m_passive
-
-        points, fx_el, fy_el = {}, {}, {}
-        q_contact = ca.SX.zeros(NQ)
-        grf = []
-        for side in ("r", "l"):
-            pts = [sk.legs[side].foot_point(loc) for loc in p.contact.points]
-            points[side] = ca.horzcat(*pts)
-            fxs, fys = [], []
-            for pt in pts:
-                jac = ca.jacobian(pt, q)
-                vel = ca.mtimes(jac, qd)
-                fx, fy = contact_law.element_force(pt[1], vel[0], vel[1], p.contact)
-                if not opt.contact:
-                    fx, fy = 0 * fx, 0 * fy
-                q_contact += ca.mtimes(jac.T, ca.vertcat(fx, fy))
-                fxs.append(fx)
-                fys.append(fy)
-            fx_el[side], fy_el[side] = ca.vertcat(*fxs), ca.vertcat(*fys)
-            grf += [ca.sum1(fx_el[side]), ca.sum1(fy_el[side])]
-        grf = ca.vertcat(*grf)
+        points, fx_el, fy_el, q_contact = self._contact(sk, q, qd)
+        grf = ca.vertcat(*[ca.sum1(f[side]) for side in ("r", "l") for f in (fx_el, fy_el)])
 
         q_gen = ca.vertcat(ca.SX.zeros(3), moments) + q_contact
         inertial = sk.inertial_forces(qd, qdd, p.gravity)
@@ -171,21 +146,7 @@ class Model:
         xdot_explicit = ca.cse(ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m)))
         self.explicit = ca.Function("explicit", [x, u], [xdot_explicit], ["x", "u"], ["xdot"])
         self.mass_matrix = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
-
-        kin_out = {
-            "hip": sk.hip,
-            "shoulder": sk.hip + ca.vertcat(-ca.sin(q[2]), ca.cos(q[2])) * p.segments["trunk"].length,
-            "com": sk.centre_of_mass(),
-        }
-        for side in ("r", "l"):
-            leg = sk.legs[side]
-            kin_out[f"knee_{side}"] = leg.knee
-            kin_out[f"ankle_{side}"] = leg.ankle
-            kin_out[f"heel_{side}"] = leg.foot_point((p.contact.heel_x, p.contact.sole_y))
-            kin_out[f"toe_{side}"] = leg.foot_point((p.contact.toe_x, p.contact.sole_y))
-            kin_out[f"contact_points_{side}"] = points[side]
-        self.kinematics = ca.Function("kinematics", [q], list(kin_out.values()), ["q"], list(kin_out))
-
+        self.kinematics = self._kinematics(sk, q, points)
         self.ground_reaction = ca.Function(
             "ground_reaction",
             [x],
@@ -199,6 +160,55 @@ class Model:
         self.muscle_forces = ca.Function("muscle_forces", [x], [f_see], ["x"], ["force"])
         self.muscle_tendon_lengths = ca.Function("muscle_tendon_lengths", [q], [lmt], ["q"], ["lmt"])
         self.energy = ca.Function("energy", [q, qd], [sk.energy(qd, p.gravity)], ["q", "qdot"], ["energy"])
+
+    def _joint_moments(self, q, qd, lce):
+        """Muscle-tendon lengths, tendon forces [N], and the muscle and passive joint moments [N m]."""
+        p, opt, m = self.params, self.options, self.muscle
+        phi, phidot = q[3:9], qd[3:9]
+        lmt = m.l0 - ca.mtimes(m.moment_arms, phi)
+        f_see = m.f_max * mus.see_force(lmt, lce, m)  # N
+        m_muscle = ca.mtimes(m.moment_arms.T, f_see) if opt.muscles else ca.SX.zeros(6)
+        m_passive = ca.vertcat(*[passive_moment(phi[i], phidot[i], p.joints[j.rsplit("_", 1)[0]]) for i, j in enumerate(JOINTS)])
+        if not opt.passive_joints:
+            m_passive = ca.SX.zeros(6)
+        return lmt, f_see, m_muscle, m_passive
+
+    def _contact(self, sk: Skeleton, q, qd):
+        """Element positions and forces per foot, and their generalised force."""
+        p, opt = self.params, self.options
+        points, fx_el, fy_el = {}, {}, {}
+        q_contact = ca.SX.zeros(NQ)
+        for side in ("r", "l"):
+            pts = [sk.legs[side].foot_point(loc) for loc in p.contact.points]
+            points[side] = ca.horzcat(*pts)
+            fxs, fys = [], []
+            for pt in pts:
+                jac = ca.jacobian(pt, q)
+                vel = ca.mtimes(jac, qd)
+                fx, fy = contact_law.element_force(pt[1], vel[0], vel[1], p.contact)
+                if not opt.contact:
+                    fx, fy = 0 * fx, 0 * fy
+                q_contact += ca.mtimes(jac.T, ca.vertcat(fx, fy))
+                fxs.append(fx)
+                fys.append(fy)
+            fx_el[side], fy_el[side] = ca.vertcat(*fxs), ca.vertcat(*fys)
+        return points, fx_el, fy_el, q_contact
+
+    def _kinematics(self, sk: Skeleton, q, points) -> ca.Function:
+        p = self.params
+        kin_out = {
+            "hip": sk.hip,
+            "shoulder": sk.hip + ca.vertcat(-ca.sin(q[2]), ca.cos(q[2])) * p.segments["trunk"].length,
+            "com": sk.centre_of_mass(),
+        }
+        for side in ("r", "l"):
+            leg = sk.legs[side]
+            kin_out[f"knee_{side}"] = leg.knee
+            kin_out[f"ankle_{side}"] = leg.ankle
+            kin_out[f"heel_{side}"] = leg.foot_point((p.contact.heel_x, p.contact.sole_y))
+            kin_out[f"toe_{side}"] = leg.foot_point((p.contact.toe_x, p.contact.sole_y))
+            kin_out[f"contact_points_{side}"] = points[side]
+        return ca.Function("kinematics", [q], list(kin_out.values()), ["q"], list(kin_out))
 
     # ----------------------------------------------------------------- helpers
     def mirror_state(self, x) -> np.ndarray:

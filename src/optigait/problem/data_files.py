@@ -94,16 +94,8 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
     return mapping, opts
 
 
-def read_gait_data(
-    files: list[str | Path],
-    body_weight: float,
-    map_file: str | Path | None = None,
-    cycle_duration: float | None = None,
-    speed: float | None = None,
-) -> GaitData:
-    """Read one or more files sharing one time column (e.g. kinematics.mot and grf.mot).
-    ``cycle_duration`` and ``speed`` override the TOML's ``[data]`` and the data."""
-    mapping, opts = _options(map_file)
+def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, opts: dict) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The shared time column and our signals (rad, body weights, m) from every file."""
     columns: dict[str, np.ndarray] = {}
     time = None
     for f in files:
@@ -124,6 +116,20 @@ def read_gait_data(
                 scale = np.pi / 180.0 if degrees and stem in REQUIRED else 1.0
                 scale /= body_weight if stem in OPTIONAL else 1.0
                 columns[name] = data[:, i] * scale * (1.0 if name.endswith("_sd") else sign)
+    return time, columns
+
+
+def read_gait_data(
+    files: list[str | Path],
+    body_weight: float,
+    map_file: str | Path | None = None,
+    cycle_duration: float | None = None,
+    speed: float | None = None,
+) -> GaitData:
+    """Read one or more files sharing one time column (e.g. kinematics.mot and grf.mot).
+    ``cycle_duration`` and ``speed`` override the TOML's ``[data]`` and the data."""
+    mapping, opts = _options(map_file)
+    time, columns = _read_columns(files, body_weight, mapping, opts)
     where = ", ".join(str(f) for f in files)
     missing = [s for s in REQUIRED if s not in columns]
     if missing:

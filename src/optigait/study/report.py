@@ -99,10 +99,17 @@ def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Figure]:
 
 def comparison(rows: list[dict]) -> list[str]:
     """Cost-by-cost verdicts against the paper, from the numbers."""
-    lines = []
+    lines = _knee_classes(rows) + _correlation(rows) + _impact_by_class(rows) + _guesses(rows)
+    failed = [r["task"] for r in rows if not r["converged"]]
+    if failed:
+        lines.append(f"Failed or not converged, never used as a result: {', '.join(failed)}.")
+    return lines
+
+
+def _knee_classes(rows: list[dict]) -> list[str]:
+    """Each cost's stance knee flexion against the paper's class, and how many agree."""
+    lines, agree, judged = [], 0, 0
     best = kept(rows)
-    agree = 0
-    judged = 0
     for cost in UNIT + VOLUME:
         paper = "flexed (>= 20 deg)" if cost in PAPER_FLEXED else "nearly straight" if cost in PAPER_STRAIGHT else "-"
         r = best.get(cost)
@@ -125,39 +132,50 @@ def comparison(rows: list[dict]) -> list[str]:
         )
     if judged:
         lines.append(f"Knee-flexion class agrees with the paper for {agree} of {judged} costs.")
+    return lines
+
+
+def _correlation(rows: list[dict]) -> list[str]:
     t2, corr = table2(rows)
     if corr is None:
-        lines.append("Correlation of knee flexion and Vasti activation: not enough converged costs to compute it.")
-    else:
-        strength = "strong" if abs(corr) >= 0.7 else "moderate" if abs(corr) >= 0.4 else "weak"
-        lines.append(
-            f"Correlation of peak stance knee flexion with peak Vasti activation over {len(t2)} costs: r = {corr:.3f} "
-            f"({strength}, {'positive' if corr > 0 else 'negative'}); the paper reports a strong correlation."
-        )
-    flexed = [r["impact_peak_grf_bw"] for c, r in best.items() if c in UNIT + VOLUME and r["peak_stance_knee_flexion_deg"] is not None
-              and r["peak_stance_knee_flexion_deg"] >= KNEE_FLEXION_THRESHOLD_DEG and r["impact_peak_grf_bw"] is not None]
-    straight = [r["impact_peak_grf_bw"] for c, r in best.items() if c in UNIT + VOLUME and r["peak_stance_knee_flexion_deg"] is not None
-                and r["peak_stance_knee_flexion_deg"] < KNEE_FLEXION_THRESHOLD_DEG and r["impact_peak_grf_bw"] is not None]
-    if flexed and straight:
-        lines.append(
-            f"Impact GRF peak: {np.mean(straight):.2f} BW on average for the straighter-legged solutions vs "
-            f"{np.mean(flexed):.2f} BW for the flexed ones (the paper: straight-legged solutions had high impact peaks)."
-        )
+        return ["Correlation of knee flexion and Vasti activation: not enough converged costs to compute it."]
+    strength = "strong" if abs(corr) >= 0.7 else "moderate" if abs(corr) >= 0.4 else "weak"
+    return [
+        f"Correlation of peak stance knee flexion with peak Vasti activation over {len(t2)} costs: r = {corr:.3f} "
+        f"({strength}, {'positive' if corr > 0 else 'negative'}); the paper reports a strong correlation."
+    ]
+
+
+def _impact_by_class(rows: list[dict]) -> list[str]:
+    """The paper: the solutions that did not flex the knee had high impact peaks."""
+    by_class = {True: [], False: []}
+    for c, r in kept(rows).items():
+        knee, impact = r["peak_stance_knee_flexion_deg"], r["impact_peak_grf_bw"]
+        if c in UNIT + VOLUME and knee is not None and impact is not None:
+            by_class[knee >= KNEE_FLEXION_THRESHOLD_DEG].append(impact)
+    flexed, straight = by_class[True], by_class[False]
+    if not (flexed and straight):
+        return []
+    return [
+        f"Impact GRF peak: {np.mean(straight):.2f} BW on average for the straighter-legged solutions vs "
+        f"{np.mean(flexed):.2f} BW for the flexed ones (the paper: straight-legged solutions had high impact peaks)."
+    ]
+
+
+def _guesses(rows: list[dict]) -> list[str]:
+    """Which costs reached different optima from the two guesses."""
     two = {}
     for r in rows:
         if r["converged"] and r["objective"] is not None and r["cost"] not in ("tracking",):
             two.setdefault(r["cost"], []).append(r["objective"])
     diff = [c for c, objs in two.items() if len(objs) > 1 and (max(objs) - min(objs)) > 1e-3 * abs(min(objs))]
     same = [c for c, objs in two.items() if len(objs) > 1 and c not in diff]
-    if diff or same:
-        lines.append(
-            f"The two guesses gave different optima (objective differs by > 0.1 %) for {', '.join(diff) or 'none'} and "
-            f"the same for {', '.join(same) or 'none'} (the paper: different for J1, J4, J5, J8; the same for J2, J3, J7)."
-        )
-    failed = [r["task"] for r in rows if not r["converged"]]
-    if failed:
-        lines.append(f"Failed or not converged, never used as a result: {', '.join(failed)}.")
-    return lines
+    if not (diff or same):
+        return []
+    return [
+        f"The two guesses gave different optima (objective differs by > 0.1 %) for {', '.join(diff) or 'none'} and "
+        f"the same for {', '.join(same) or 'none'} (the paper: different for J1, J4, J5, J8; the same for J2, J3, J7)."
+    ]
 
 
 def _fmt(v, spec=".2f"):
