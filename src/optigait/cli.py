@@ -372,11 +372,11 @@ class _SpeedAction(argparse.Action):
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
-    p.add_argument("--variant", metavar="FILE", help="variant file (TOML: name, [set] table of parameter overrides)")
+    p.add_argument("--variant", metavar="FILE", help="variant file [TOML: name, [set] table of parameter overrides] (default: none)")
     p.add_argument(
         "--set", action="append", metavar="NAME=VALUE",
-        help="override one parameter by its parameter-file name, with a unit or as a factor: "
-        "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5 (repeatable; after --variant)",
+        help="override one parameter by its parameter-file name [in any unit of its dimension, or x<factor>]: "
+        "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5; repeatable, after --variant (default: none)",
     )
 
 

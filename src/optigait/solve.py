@@ -1,7 +1,7 @@
 """Solve a transcribed problem with IPOPT (bundled MUMPS, exact Hessian by AD).
 
-A result always says whether IPOPT converged; callers must look at ``converged`` before
-using the trajectory as an answer (``SolveResult.require_converged`` raises otherwise).
+A result always says whether it converged (IPOPT's verdict and the objective rule below);
+callers must look at ``converged`` before using the trajectory as an answer.
 """
 
 from __future__ import annotations
@@ -33,10 +33,6 @@ DEFAULT_IPOPT = {
 }
 
 
-class NotConvergedError(RuntimeError):
-    """A non-converged solution was used where a converged one is required."""
-
-
 @dataclass
 class SolveResult:
     trajectory: Trajectory
@@ -51,11 +47,6 @@ class SolveResult:
     ipopt_options: dict = field(default_factory=dict)
     convergence: dict = field(default_factory=dict)
     multipliers: tuple | None = None  # (lam_x, lam_g) of the final pass
-
-    def require_converged(self) -> "SolveResult":
-        if not self.converged:
-            raise NotConvergedError(f"IPOPT did not converge: {self.status}")
-        return self
 
 
 PLAIN_LINE_INTERVAL_S = 5.0  # where the stream is not a terminal, one progress line this often

@@ -100,11 +100,14 @@ def test_guess_from_another_model_or_corrupt_is_refused(tmp_path, solved, capsys
     corrupt = _copy(solved["track"], tmp_path / "corrupt")
     text = (corrupt / "trajectory.csv").read_text().splitlines()
     (corrupt / "trajectory.csv").write_text("\n".join(text[:10] + [text[10][:40]]) + "\n")
-    for folder, words in ((other, "other model parameters"), (corrupt, "corrupt")):
-        out = tmp_path / f"out-{folder.name}"
-        r = in_process(capsys, "predict", "--guess", str(folder), "--out", str(out))
-        assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr
-        assert not out.exists()
+    out = tmp_path / "out-corrupt"
+    r = in_process(capsys, "predict", "--guess", str(corrupt), "--out", str(out))
+    assert r.returncode == 2 and "corrupt" in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists()
+    # a result of other parameters is no answer of this model (a guess from it is allowed: another variant)
+    r = in_process(capsys, "verify", str(other))
+    assert r.returncode == 2 and "other model parameters" in r.stderr and "Traceback" not in r.stderr
+    assert not (other / "verification.json").exists()
 
 
 def test_ctrl_c_leaves_no_half_written_result(tmp_path, solved):
