@@ -50,13 +50,17 @@ def _peaks(y: np.ndarray, threshold: float) -> list[int]:
 
 
 def _stance_run(stance: np.ndarray) -> np.ndarray:
-    """Sample indices of the (first) stance phase in order, from initial contact on, for a
-    periodic contact sequence."""
+    """Sample indices of the stance phase in order, from initial contact on, for a periodic
+    contact sequence: the longest run of contact, so that a toe brushing the ground in swing
+    is not taken for the stance."""
     n = stance.size
-    starts = [k for k in range(n) if stance[k] and not stance[k - 1]]
-    order = np.roll(np.arange(n), -(starts[0] if starts else 0))
-    length = n if stance.all() else int(np.argmin(stance[order]))
-    return order[:length]
+    if stance.all():
+        return np.arange(n)
+    runs = []
+    for start in (k for k in range(n) if stance[k] and not stance[k - 1]):
+        order = np.roll(np.arange(n), -start)
+        runs.append(order[: int(np.argmin(stance[order]))])
+    return max(runs, key=len) if runs else np.zeros(0, dtype=int)
 
 
 def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:

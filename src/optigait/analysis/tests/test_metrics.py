@@ -74,3 +74,13 @@ def test_symmetry_and_speed_violations(model):
     assert symmetry_violation(model, sol) == pytest.approx(0.01)
     sol.meta["speed_m_s"] = SPEED + 0.1
     assert speed_violation(sol) == pytest.approx(0.1)
+
+
+def test_the_stance_is_the_longest_contact_not_a_toe_brushing_the_ground_in_swing():
+    from optigait.analysis.metrics import _stance_run
+
+    stance = np.array([False, True, False, False, True, True, True, True, False, False])
+    np.testing.assert_array_equal(_stance_run(stance), [4, 5, 6, 7])
+    wrapped = np.array([True, True, False, True, False, False, False, False, True, True])  # stance over the cycle's end
+    np.testing.assert_array_equal(_stance_run(wrapped), [8, 9, 0, 1])
+    assert _stance_run(np.zeros(5, dtype=bool)).size == 0
