@@ -197,6 +197,7 @@ def build_report(
     from ..pipeline import versions
 
     folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)  # a variant none of whose solves has run yet
     model = config.model(variant)
     rows = read_rows(folder, config, variant)
     write_summary(folder, rows)
