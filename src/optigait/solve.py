@@ -46,7 +46,6 @@ class SolveResult:
     max_defect: float
     ipopt_options: dict = field(default_factory=dict)
     convergence: dict = field(default_factory=dict)
-    multipliers: tuple | None = None  # (lam_x, lam_g) of the final pass
 
 
 PLAIN_LINE_INTERVAL_S = 5.0  # where the stream is not a terminal, one progress line this often
@@ -312,5 +311,4 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
         max_defect=transcription.max_defect(final.w),
         ipopt_options=opts,
         convergence=convergence,
-        multipliers=(final.lam_x, final.lam_g),
     )

@@ -119,7 +119,8 @@ def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list
     total = float(np.sum(fy))
     rear = float(np.sum(fy[:half]) + (0.5 * fy[half] if fy.size % 2 else 0.0)) / total if total > 0 else 0.5
     pattern = "heel-first" if rear >= PATTERN_SHARE else "toe-first" if rear <= 1.0 - PATTERN_SHARE else "flat"
-    front = np.array([float(model.ground_reaction(x=full.states[k])["fy_r"][-1]) for k in run]) / model.params.body_weight
+    # the most anterior element over the stance, in one mapped evaluation
+    front = np.asarray(model.ground_reaction.map(run.size)(full.states[run].T)[2])[-1] / model.params.body_weight
     loaded = np.flatnonzero(front > FOOT_FLAT_BW)
     flat_ms = 1000.0 * loaded[0] * dt if loaded.size else float("nan")
     window = int(round(AROUND_CONTACT_PCT / 100.0 * n))
