@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from . import __version__
-from .problem.costs import TRACKING_EFFORT_WEIGHT
+from .settings import FIELDS
 
 
 class UsageError(Exception):
@@ -90,15 +90,13 @@ def cmd_params(args: argparse.Namespace) -> int:
 
 
 def _settings(args: argparse.Namespace):
-    from .pipeline import Settings, SettingsError
+    """The solve settings of the command line; an error names the option as it was typed."""
+    from .settings import Settings, SettingsError
 
     try:
-        return Settings(
-            speed=args.speed, nodes=args.nodes, scheme=args.scheme, tolerance=args.tol, max_iterations=args.max_iter,
-            tracking_effort_weight=args.tracking_effort_weight,
-        )
+        return Settings(**{f.name: getattr(args, f.name) for f in FIELDS if f.flag})
     except SettingsError as exc:
-        raise UsageError(str(exc)) from None
+        raise UsageError(exc.worded("cli", args.given.get(exc.field.name))) from None
 
 
 def _costs(args: argparse.Namespace):
@@ -190,7 +188,7 @@ def cmd_track(args: argparse.Namespace) -> int:
     out = _out_folder(args.out)
     model = _load_model(args)
     settings = _settings(args)
-    speed = args.speed if args.speed_given else None
+    speed = args.speed if "speed" in args.given else None
     data = _gait_data(args, model, speed) if args.data else None
     if args.data is None and (args.map or args.cycle_duration is not None):
         raise UsageError("--map/--cycle-duration: only with --data FILE")
@@ -364,10 +362,13 @@ def _command_line(args: argparse.Namespace) -> str:
     return shlex.join(["optigait", *args.argv])
 
 
-class _SpeedAction(argparse.Action):
+class _Setting(argparse.Action):
+    """Stores a solve setting and remembers how it was spelled (``--nodes`` or ``--intervals``),
+    so that a message names the option as the user typed it; ``given``: the settings given."""
+
     def __call__(self, parser, namespace, values, option_string=None):
         setattr(namespace, self.dest, values)
-        namespace.speed_given = True
+        namespace.given = {**namespace.given, self.dest: option_string}
 
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
@@ -380,22 +381,22 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, speed_default: str = "%(default)s m/s") -> None:
-    p.add_argument("--speed", type=float, default=1.1, action=_SpeedAction, help=f"average walking speed [m/s] (default {speed_default})")
-    p.add_argument("--nodes", type=int, default=50, help="mesh: collocation intervals over the half cycle [count], at least 5 (default %(default)s)")
-    p.add_argument("--scheme", default="euler", help="transcription: euler or midpoint (default %(default)s)")
-    p.add_argument("--tol", type=float, default=1e-6, help="IPOPT tolerance [1; the objective is scaled to 1 at the guess] (default %(default)s)")
-    p.add_argument("--max-iter", type=int, default=3000, help="IPOPT iteration limit [iterations] (default %(default)s)")
-    p.add_argument(
-        "--tracking-effort-weight", type=float, default=TRACKING_EFFORT_WEIGHT,
-        help="weight of the p = 2 effort term in the tracking problem [1] (default %(default)s)",
-    )
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defaults: dict[str, str] | None = None) -> None:
+    """The solve settings (from their declaration, ``settings.FIELDS``) and the output options;
+    ``defaults``: a default in words instead of the declared one, by setting."""
+    defaults = defaults or {}
+    for f in FIELDS:
+        if f.flag:
+            p.add_argument(
+                f.flag, *f.flag_aliases, dest=f.name, type=f.kind, default=f.default, action=_Setting,
+                metavar="N" if f.kind is int else f.flag.lstrip("-").replace("-", "_").upper(), help=f.help(defaults.get(f.name)),
+            )
     _add_model_options(p)
     p.add_argument("--out", required=out_default is None, default=out_default, help="result folder (required)")
     p.add_argument("--quiet", action="store_true", help="no progress output (default: progress on standard error)")
     p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
     p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
-    p.set_defaults(speed_given=False)
+    p.set_defaults(given={})
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -416,7 +417,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--data", nargs="+", metavar="FILE", help="gait data to track instead of Winter's: OpenSim .mot/.sto or CSV, one time column")
     p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed")
     p.add_argument("--cycle-duration", type=float, help="gait cycle duration [s] (default: the time the data span)")
-    _add_solve_options(p, out_default=None, speed_default="Winter's speed and cycle time; with --speed the duration is free")
+    _add_solve_options(p, out_default=None, defaults={"speed": "Winter's speed and cycle time; with --speed the duration is free"})
     p.set_defaults(func=cmd_track)
 
     p = sub.add_parser("predict", help="predict gait from an optimality principle")

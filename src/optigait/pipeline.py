@@ -7,7 +7,6 @@ import dataclasses
 import os
 import platform
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
@@ -17,49 +16,15 @@ import scipy
 
 from . import __version__
 from .model import Model
-from .problem.costs import TRACKING_EFFORT_WEIGHT, CostTerm, tracking_cost
-from .problem.gait import MAX_SPEED, GaitProblem
+from .problem.costs import CostTerm, tracking_cost
+from .problem.gait import GaitProblem
 from .problem.gait_data import GaitData
 from .problem.guess import data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
+from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory
-
-DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
-MIN_NODES = 5
-
-
-class SettingsError(ValueError):
-    """Invalid solve settings; the message names the option."""
-
-
-@dataclass(frozen=True)
-class Settings:
-    speed: float = 1.1
-    nodes: int = 50
-    scheme: str = "euler"
-    duration_bounds: tuple[float, float] = DEFAULT_DURATION_BOUNDS
-    tolerance: float = 1e-6
-    max_iterations: int = 3000
-    tracking_effort_weight: float = TRACKING_EFFORT_WEIGHT
-
-    def __post_init__(self):
-        if self.scheme not in SCHEMES:
-            raise SettingsError(f"--scheme: unknown scheme {self.scheme!r} (allowed: {', '.join(SCHEMES)})")
-        if isinstance(self.nodes, bool) or not isinstance(self.nodes, int) or self.nodes < MIN_NODES:
-            raise SettingsError(f"--nodes: must be a whole number >= {MIN_NODES}, got {self.nodes!r}")
-        if not (isinstance(self.speed, (int, float)) and 0.0 < self.speed <= MAX_SPEED):
-            raise SettingsError(f"--speed: must be in (0, {MAX_SPEED:g}] m/s, got {self.speed!r}")
-        if not (0 < self.tolerance < 1):
-            raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
-        if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) or self.max_iterations < 1:
-            raise SettingsError(f"--max-iter: must be a whole number >= 1, got {self.max_iterations!r}")
-        if not (isinstance(self.tracking_effort_weight, (int, float)) and 0.0 <= self.tracking_effort_weight < 1e3):
-            raise SettingsError(f"--tracking-effort-weight: must be in [0, 1000), got {self.tracking_effort_weight!r}")
-
-    def ipopt(self) -> dict:
-        return {"tol": self.tolerance, "max_iter": self.max_iterations}
 
 
 def versions() -> dict[str, str]:

@@ -17,14 +17,15 @@ from typing import TextIO
 import casadi as ca
 import numpy as np
 
+from .settings import default
 from .transcription import Trajectory, Transcription
 
 SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
 
 DEFAULT_IPOPT = {
-    "tol": 1e-6,
+    "tol": default("tolerance"),
     "constr_viol_tol": 1e-8,
-    "max_iter": 3000,
+    "max_iter": default("max_iterations"),
     "linear_solver": "mumps",
     "hessian_approximation": "exact",
     "mu_strategy": "adaptive",

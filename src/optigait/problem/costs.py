@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model
+from ..settings import TRACKING_EFFORT_WEIGHT
 from .gait_data import ANGLE_SIGNALS, GRF_SIGNALS, TRACKED, GaitData
 from .winter import winter_data
 
@@ -142,13 +143,6 @@ def simulated_signals(model: Model, x):
         out += [x[names.index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
         out += [grf[2 * i], grf[2 * i + 1]]
     return ca.vertcat(*out)
-
-
-# Weight of the p = 2 effort term beside Winter tracking: the largest that keeps every tracked
-# signal within 1 SD (RMS), as the paper asks of its tracking solution (bench/tracking_weight.py,
-# 50 nodes: worst signal 0.50 SD at 0.1, 0.60 at 10, 0.73 at 30, 1.05 at 100). More weight means
-# less co-contraction in the guess of every prediction (peak activation 0.91 at 0.1, 0.66 at 30).
-TRACKING_EFFORT_WEIGHT = 30.0
 
 
 def tracking_cost(data: GaitData | None = None, effort_weight: float = TRACKING_EFFORT_WEIGHT) -> list[CostTerm]:

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .gait import MAX_SPEED
+from ..settings import MAX_SPEED
 from .gait_data import OPTIONAL, REQUIRED, GaitData, GaitDataError
 
 DEFAULT_SD = {"angle": np.radians(5.0), "grf": 0.05}  # rad, body weights: Winter's typical SDs

@@ -18,11 +18,10 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model
+from ..settings import check, default
 from ..transcription import OCP
 from . import bounds
 from .costs import CostError, CostTerm
-
-MAX_SPEED = 5.0  # m/s: faster is not walking, and not a model regime we check
 
 
 def check_max_grf(limit: float | None) -> None:
@@ -35,18 +34,16 @@ def check_max_grf(limit: float | None) -> None:
 class GaitProblem:
     model: Model
     costs: list[CostTerm]
-    speed: float = 1.1  # m/s, average forward speed
-    duration: tuple[float, float] = (0.3, 0.9)  # s, bounds of the half-cycle duration
+    speed: float = default("speed")  # m/s, average forward speed
+    duration: tuple[float, float] = default("duration_bounds")  # s, bounds of the half-cycle duration
     max_vertical_grf_bw: float | None = None  # optional limit on each foot's vertical GRF [body weights]
 
     def __post_init__(self):
-        if not (0.0 < self.speed <= MAX_SPEED):
-            raise CostError(f"speed: must be in (0, {MAX_SPEED}] m/s, got {self.speed!r}")
+        # the settings' own rules (SettingsError): a problem may be built without a Settings
+        check("speed", self.speed)
+        check("duration_bounds", self.duration)
         if not self.costs:
             raise CostError("cost: at least one cost term is needed")
-        lo, hi = self.duration
-        if not (0.0 < lo <= hi):
-            raise CostError(f"duration: need 0 < lower <= upper, got {self.duration!r}")
         check_max_grf(self.max_vertical_grf_bw)
 
     def ocp(self) -> OCP:

@@ -1,9 +1,11 @@
 """Study configuration: a TOML file whose defaults are the paper's protocol.
 
-    speed = 1.1            # m/s
-    nodes = 50
+    speed = 1.1            # the solve settings (optigait.settings): keys, defaults, allowed values
+    nodes = 50             # intervals over the half cycle (``intervals = 50`` is read too)
     scheme = "euler"
     tolerance = 1e-6
+    max_iterations = 3000
+    tracking_effort_weight = 30.0
     first = "J2"           # solved from the tracking solution first
     costs = ["J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8"]
     guesses = ["tracking", "J2"]   # every other cost starts from each of these
@@ -29,10 +31,11 @@ from pathlib import Path
 
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
-from ..pipeline import Settings, SettingsError
-from ..problem.costs import COST_FAMILY, TRACKING_EFFORT_WEIGHT, CostError, Effort, family_cost
+from ..problem.costs import COST_FAMILY, CostError, Effort, family_cost
+from ..settings import FIELDS, Settings, SettingsError
 
-ALLOWED_KEYS = ("speed", "nodes", "scheme", "tolerance", "max_iterations", "tracking_effort_weight", "first", "costs", "guesses", "custom", "variants")
+SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
+ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
 
 
@@ -49,12 +52,7 @@ class CustomCost:
 
 @dataclass(frozen=True)
 class StudyConfig:
-    speed: float = 1.1
-    nodes: int = 50
-    scheme: str = "euler"
-    tolerance: float = 1e-6
-    max_iterations: int = 3000
-    tracking_effort_weight: float = TRACKING_EFFORT_WEIGHT
+    solve: Settings = field(default_factory=Settings)  # speed, mesh, scheme, IPOPT limits of every solve
     first: str = "J2"
     costs: tuple[str, ...] = tuple(COST_FAMILY)
     guesses: tuple[str, ...] = ("tracking", "J2")
@@ -62,12 +60,6 @@ class StudyConfig:
     variants: tuple[Variant, ...] = field(default_factory=tuple)  # besides the baseline
 
     def __post_init__(self):
-        try:
-            self.settings()
-        except SettingsError as exc:
-            raise StudyConfigError(
-                str(exc).replace("--max-iter", "max_iterations").replace("--tol", "tolerance").replace("--tracking-effort-weight", "tracking_effort_weight").lstrip("-")
-            ) from None
         known = set(COST_FAMILY) | {c.name for c in self.custom}
         names = [c.name for c in self.custom]
         for c in self.custom:
@@ -119,10 +111,7 @@ class StudyConfig:
         return Model(self.variant(variant).apply(load_parameters()))
 
     def settings(self) -> Settings:
-        return Settings(
-            speed=self.speed, nodes=self.nodes, scheme=self.scheme, tolerance=self.tolerance,
-            max_iterations=self.max_iterations, tracking_effort_weight=self.tracking_effort_weight,
-        )
+        return self.solve
 
     def cost(self, name: str):
         for c in self.custom:
@@ -131,7 +120,9 @@ class StudyConfig:
         return family_cost(name)
 
     def to_dict(self) -> dict:
-        d = asdict(self)
+        """The study file's keys and values (also the digest's and study.json's record)."""
+        d = {**self.solve.study_dict(), **asdict(self)}
+        del d["solve"]
         d["costs"] = list(self.costs)
         d["guesses"] = list(self.guesses)
         d["custom"] = [asdict(c) for c in self.custom]
@@ -155,9 +146,23 @@ def load_config(path: str | Path | None) -> StudyConfig:
     return config_from_dict(doc)
 
 
+def _settings(values: dict) -> Settings:
+    """The solve settings of a study file, by its keys; an error names the key."""
+    given = {}
+    for key, value in values.items():
+        name = SETTING_KEYS[key]
+        if name in given:
+            raise StudyConfigError(f"{key}: the same setting as {given[name][0]} (give one of them)")
+        given[name] = (key, value)
+    try:
+        return Settings(**{name: value for name, (_, value) in given.items()})
+    except SettingsError as exc:
+        raise StudyConfigError(exc.worded("study", given.get(exc.field.name, (None,))[0])) from None
+
+
 def config_from_dict(doc: dict) -> StudyConfig:
     for key in doc:
-        if key not in ALLOWED_KEYS:
+        if key not in ALLOWED_KEYS and key not in SETTING_KEYS:
             raise StudyConfigError(f"{key}: unknown key (allowed: {', '.join(ALLOWED_KEYS)})")
     kw = dict(doc)
     for key in ("costs", "guesses"):
@@ -183,12 +188,7 @@ def config_from_dict(doc: dict) -> StudyConfig:
         kw["variants"] = tuple(variant_from_dict(v, f"variants[{i}]") for i, v in enumerate(raw_variants))
     except ParameterError as exc:
         raise StudyConfigError(str(exc)) from None
-    for key, typ in (("speed", (int, float)), ("tolerance", (int, float)), ("nodes", int), ("max_iterations", int), ("scheme", str), ("first", str)):
-        if key in kw and (isinstance(kw[key], bool) or not isinstance(kw[key], typ)):
-            raise StudyConfigError(f"{key}: wrong type {type(kw[key]).__name__}")
-    if "tracking_effort_weight" in kw and (isinstance(kw["tracking_effort_weight"], bool) or not isinstance(kw["tracking_effort_weight"], (int, float))):
-        raise StudyConfigError(f"tracking_effort_weight: wrong type {type(kw['tracking_effort_weight']).__name__}")
-    for key in ("speed", "tolerance", "tracking_effort_weight"):
-        if key in kw:
-            kw[key] = float(kw[key])
+    if "first" in kw and not isinstance(kw["first"], str):
+        raise StudyConfigError(f"first: wrong type {type(kw['first']).__name__}")
+    kw["solve"] = _settings({key: kw.pop(key) for key in list(kw) if key in SETTING_KEYS})
     return StudyConfig(**kw)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from datetime import datetime, timezone
 
+from ..settings import FIELDS
 from .html import number
 
 SOLVE_COLUMNS = {
@@ -64,18 +65,14 @@ CAPTIONS = {
     "left: volume weights (J5–J8), right: unit weights (J1–J4).",
 }
 
-# label and unit of each study-file key; keys not listed are shown by name
+# label and unit of each study-file key (the solve settings': their declaration's); keys not
+# listed are shown by name
 _SETTINGS = {
-    "speed": ("walking speed", "m/s"),
-    "nodes": ("mesh (--nodes: intervals per half cycle)", ""),
-    "scheme": ("transcription scheme", ""),
-    "tolerance": ("IPOPT tolerance", ""),
-    "max_iterations": ("IPOPT iteration limit", ""),
+    **{f.key: (f.description, "" if f.unit == "1" else f.unit) for f in FIELDS if f.key},
     "first": ("cost solved first, from the tracking solution", ""),
     "costs": ("costs", ""),
     "guesses": ("initial guesses of the other costs", ""),
     "custom": ("custom costs (Eq. 9)", ""),
-    "tracking_effort_weight": ("effort weight of the tracking problem", ""),
     "variants": ("model variants besides the packaged model", ""),
 }
 

@@ -52,6 +52,8 @@ def refused(capsys, *argv) -> str:
         (["--speed", "-1"], "--speed"),
         (["--speed", "6"], "--speed"),
         (["--nodes", "4"], "--nodes"),
+        (["--intervals", "4"], "--intervals"),
+        (["--max-iter", "0"], "--max-iter"),
         (["--scheme", "rk4"], "--scheme"),
         (["--guess", "does/not/exist"], "--guess"),
     ],

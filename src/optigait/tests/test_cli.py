@@ -64,8 +64,26 @@ def test_predict_help_gives_unit_and_default_of_every_option():
             assert re.search(r"\[[^\]]+\]", text), f"{a.option_strings[0]}: no [unit] in {text!r}"
         if a.default not in (None, False):
             assert str(a.default) in text, a.option_strings
-    shown = predict.format_help()
-    assert "[m/s] (default 1.1 m/s)" in shown and "(default 1e-06)" in shown
+    helps = {a.option_strings[0]: a.help for a in options}
+    assert helps["--speed"] == "average walking speed [m/s], allowed (0, 5] (default 1.1 m/s)"
+    assert helps["--tol"].endswith("(default 1e-06)") and "at least 5 (default 50)" in helps["--intervals"]
+
+
+def test_solve_options_are_the_settings_declaration():
+    """Every solve setting with a flag is an option of track and predict, with the declared
+    default; --nodes is an old name of --intervals."""
+    from optigait.cli import build_parser
+    from optigait.settings import FIELDS, Settings
+
+    choices = build_parser()._subparsers._group_actions[0].choices
+    for command in ("track", "predict"):
+        actions = {a.dest: a for a in choices[command]._actions}
+        for f in FIELDS:
+            if f.flag:
+                assert actions[f.name].option_strings == [f.flag, *f.flag_aliases]
+                assert actions[f.name].default == f.default == getattr(Settings(), f.name)
+    args = build_parser().parse_args(["predict", "--nodes", "12", "--out", "x"])
+    assert args.nodes == 12 and args.given == {"nodes": "--nodes"}
 
 
 def test_ctrl_c_while_the_tracking_guess_is_built_is_clean(tmp_path):

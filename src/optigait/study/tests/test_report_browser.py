@@ -75,7 +75,7 @@ def _significant_digits(text: str) -> int:
 def test_report_reads_as_text_not_as_python(report):
     assert "{'" not in report and "':" not in report  # no dict or repr of the configuration
     config = report[report.index("<h2>Configuration</h2>") : report.index("<h2>Compared")]
-    assert "<td>walking speed</td><td>1.1 m/s</td>" in config and "<td>costs</td><td>J2; J4</td>" in config
+    assert "<td>average walking speed</td><td>1.1 m/s</td>" in config and "<td>costs</td><td>J2; J4</td>" in config
     headers = re.findall(r"<th>(.*?)</th>", report)
     assert headers and not [h for h in headers if "_" in h]  # words, not column keys
     assert "solve time (s)" in headers and "impact GRF peak (body weights)" in headers

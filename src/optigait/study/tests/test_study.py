@@ -127,7 +127,8 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
     [
         ("colour = 1\n", "colour: unknown key"),
         ('costs = ["J2", "J11"]\n', "costs: the family does not define 'J11'"),
-        ("nodes = 2\n", "nodes: must be a whole number >= 5"),
+        ("nodes = 2\n", "nodes: must be a whole number of intervals >= 5"),
+        ("max_iterations = 0\n", "max_iterations: must be a whole number of iterations >= 1"),
         ('guesses = ["J7"]\n', "guesses: 'J7' is not allowed"),
         ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
         ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
@@ -159,7 +160,8 @@ def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
 
 def test_defaults_are_the_papers_protocol():
     c = config_from_dict({})
-    assert c.speed == 1.1 and c.nodes == 50 and c.scheme == "euler" and c.first == "J2"
+    s = c.settings()
+    assert s.speed == 1.1 and s.nodes == 50 and s.scheme == "euler" and c.first == "J2"
     assert c.costs == ("J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8") and c.guesses == ("tracking", "J2")
     from optigait.study.tasks import plan
 
