@@ -276,7 +276,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     # the model is only useful with the motion it shows, so --osim writes the .mot files too
     files = [write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")]
     if args.osim:
-        speed = sol.meta.get("speed_m_s", (sol.states[-1, 0] - sol.states[0, 0]) / sol.duration)
+        speed = sol.meta.get("speed_m_s", sol.advance / sol.duration)
         files += [write_osim(model, folder / "gait2d.osim", speed, 2 * sol.duration), write_external_loads(folder / "gait2d_external_loads.xml")]
     for f in files:
         print(f"wrote {f}")

@@ -40,9 +40,10 @@ def versions() -> dict[str, str]:
 def guess_from_solution(sol: Solution, settings: Settings) -> Trajectory:
     """An earlier solution as an initial guess: resampled to the mesh, stretched to the speed."""
     x = sol.states.copy()
-    old_speed = (x[-1, 0] - x[0, 0]) / sol.duration
+    old_speed = sol.advance / sol.duration
     if old_speed > 0:
-        x[:, 0] = x[0, 0] + (x[:, 0] - x[0, 0]) * settings.speed / old_speed
+        forward = sol.state_names.index("trunk_x")
+        x[:, forward] = x[0, forward] + (x[:, forward] - x[0, forward]) * settings.speed / old_speed
         x[:, sol.state_names.index("trunk_x_dot")] *= settings.speed / old_speed
     traj = Trajectory(x=x, u=sol.controls[1:], duration=sol.duration)
     return resample(traj, settings.nodes)
@@ -79,7 +80,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
     n = traj.x.shape[0] - 1
     time = np.linspace(0.0, traj.duration, n + 1)
     controls = np.vstack([model.mirror_control(traj.u[-1]), traj.u])
-    grf = np.array([np.asarray(model.ground_reaction(traj.x[k])[0]).ravel() for k in range(n + 1)])
+    grf = np.array([np.asarray(model.ground_reaction(x=traj.x[k])["grf"]).ravel() for k in range(n + 1)])
     meta = {
         "kind": kind,
         "status": result.status,

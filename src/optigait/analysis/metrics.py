@@ -79,7 +79,7 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
     vasti = [n for n in full.state_names if n.startswith("a_vasti")]
     a_vasti = max(float(np.max(full.column(n))) for n in vasti)
     duration = sol.duration
-    advance = float(sol.states[-1, 0] - sol.states[0, 0])
+    advance = sol.advance
     contact = _contact_measures(model, full, run, peaks)
     lean = -np.degrees(full.column("trunk_angle")[:-1])
     return GaitMetrics(
@@ -120,7 +120,7 @@ def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list
     rear = float(np.sum(fy[:half]) + (0.5 * fy[half] if fy.size % 2 else 0.0)) / total if total > 0 else 0.5
     pattern = "heel-first" if rear >= PATTERN_SHARE else "toe-first" if rear <= 1.0 - PATTERN_SHARE else "flat"
     # the most anterior element over the stance, in one mapped evaluation
-    front = np.asarray(model.ground_reaction.map(run.size)(full.states[run].T)[2])[-1] / model.params.body_weight
+    front = np.asarray(model.ground_reaction.map(run.size)(x=full.states[run].T)["fy_r"])[-1] / model.params.body_weight
     loaded = np.flatnonzero(front > FOOT_FLAT_BW)
     flat_ms = 1000.0 * loaded[0] * dt if loaded.size else float("nan")
     window = int(round(AROUND_CONTACT_PCT / 100.0 * n))
@@ -142,4 +142,4 @@ def symmetry_violation(model: Model, sol: Solution) -> float:
 
 
 def speed_violation(sol: Solution) -> float:
-    return abs((sol.states[-1, 0] - sol.states[0, 0]) / sol.duration - sol.meta["speed_m_s"])
+    return abs(sol.advance / sol.duration - sol.meta["speed_m_s"])

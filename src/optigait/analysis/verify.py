@@ -79,7 +79,7 @@ class _Integrator:
 
 def verify(model: Model, sol: Solution, rtol: float = 1e-6, atol: float = 1e-8, method: str = "Radau") -> Verification:
     integ = _Integrator(model, rtol, atol, method)
-    t, n = sol.time, sol.nodes
+    t, n = sol.time, sol.intervals
     controls = sol.controls[1:]  # row k: control of the interval from node k to k + 1
     joints = [model.state_names.index(j) for j in model.joint_names]
 

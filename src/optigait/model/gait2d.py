@@ -26,6 +26,10 @@ from .parameters import Parameters, load_parameters
 from .passive import passive_moment
 from .skeleton import COORDINATE_UNITS, COORDINATES, JOINTS, NQ, Skeleton
 
+SIDES = ("r", "l")
+# the rows of ground_reaction's "grf" output [N]: each foot's total force, x then y, right foot first
+GRF_NAMES = tuple(f"grf_{axis}_{side}" for side in SIDES for axis in ("x", "y"))
+
 
 @dataclass(frozen=True)
 class ModelOptions:
@@ -81,6 +85,20 @@ class Model:
     def control_names(self) -> list[str]:
         return [f"u_{n}" for n in self.muscle_names]
 
+    @property
+    def grf_names(self) -> list[str]:
+        """The rows of ``ground_reaction(x)["grf"]``: grf_x_r, grf_y_r, grf_x_l, grf_y_l [N]."""
+        return list(GRF_NAMES)
+
+    def state_index(self, name: str) -> int:
+        """Where state ``name`` (trunk_x, knee_r_dot, a_vasti_r, ...) sits in x; a coordinate's
+        index is also its index in q."""
+        return self.state_names.index(name)
+
+    def grf_index(self, name: str) -> int:
+        """Where ``name`` (grf_y_r, ...) sits in the ground reaction vector."""
+        return GRF_NAMES.index(name)
+
     def slices(self) -> dict[str, slice]:
         n, m = self.nq, self.n_muscles
         return {"q": slice(0, n), "qdot": slice(n, 2 * n), "lce": slice(2 * n, 2 * n + m), "a": slice(2 * n + m, 2 * n + 2 * m)}
@@ -101,13 +119,18 @@ class Model:
 
     def half_cycle_later(self, x, distance):
         """The state half a gait cycle later by bilateral symmetry: legs swapped, the body
-        ``distance`` [m] further forward. ``x``: a CasADi column, a NumPy state, or NumPy
-        states in rows; ``distance`` may be symbolic (speed * T)."""
-        forward = np.zeros(self.nx)
-        forward[self.state_names.index("trunk_x")] = 1.0
+        ``distance`` [m] further forward (a negative distance: half a cycle earlier).
+        ``x``: a CasADi column, a NumPy state, or NumPy states in rows; the coordinates q
+        alone (nq instead of nx values) work too. ``distance`` may be symbolic (speed * T)."""
+        n = x.shape[0] if isinstance(x, (ca.SX, ca.MX)) else np.shape(x)[-1]
+        if n not in (self.nq, self.nx):
+            raise ValueError(f"half_cycle_later: {n} values, neither a state ({self.nx}) nor coordinates ({self.nq})")
+        mirror = self.state_mirror[:n, :n]  # the coordinates map onto coordinates
+        forward = np.zeros(n)
+        forward[self.state_index("trunk_x")] = 1.0
         if isinstance(x, (ca.SX, ca.MX)):
-            return ca.mtimes(ca.DM(self.state_mirror), x) + ca.DM(forward) * distance
-        return np.asarray(x, dtype=float) @ self.state_mirror.T + forward * distance
+            return ca.mtimes(ca.DM(mirror), x) + ca.DM(forward) * distance
+        return np.asarray(x, dtype=float) @ mirror.T + forward * distance
 
     # ----------------------------------------------------------------- expressions
     def _build(self) -> None:
@@ -122,7 +145,7 @@ class Model:
         lmt, f_see, m_muscle, m_passive = self._joint_moments(q, qd, lce)
         moments = m_muscle + m_passive
         points, fx_el, fy_el, q_contact = self._contact(sk, q, qd)
-        grf = ca.vertcat(*[ca.sum1(f[side]) for side in ("r", "l") for f in (fx_el, fy_el)])
+        grf = ca.vertcat(*[ca.sum1(f[side]) for side in SIDES for f in (fx_el, fy_el)])  # in GRF_NAMES order
 
         q_gen = ca.vertcat(ca.SX.zeros(3), moments) + q_contact
         inertial = sk.inertial_forces(qd, qdd, p.gravity)
@@ -178,7 +201,7 @@ class Model:
         p, opt = self.params, self.options
         points, fx_el, fy_el = {}, {}, {}
         q_contact = ca.SX.zeros(NQ)
-        for side in ("r", "l"):
+        for side in SIDES:
             pts = [sk.legs[side].foot_point(loc) for loc in p.contact.points]
             points[side] = ca.horzcat(*pts)
             fxs, fys = [], []

@@ -58,10 +58,10 @@ def isometric_curves(model: Model, joint: str, n_angles: int = 41, sweeps=None) 
     for i, o in enumerate(others):
         for k, ang in enumerate(angles):
             q = np.zeros(model.nq)
-            q[1] = 2.0  # clear of the ground (contact does not enter joint moments anyway)
+            q[model.state_index("trunk_y")] = 2.0  # clear of the ground (contact does not enter joint moments anyway)
             q[idx] = ang * DEG
             q[other_idx] = o * DEG
             for key, act in (("passive", 0.0), ("pos", a_pos), ("neg", a_neg)):
                 x = solver.state(q, act)
-                out[key][i, k] = float(np.asarray(model.joint_moments(x)[0]).ravel()[jrow])
+                out[key][i, k] = float(np.asarray(model.joint_moments(x=x)["total"]).ravel()[jrow])
     return MomentCurves(joint, angles, other, np.asarray(others), out["passive"], out["pos"], out["neg"])

@@ -110,7 +110,7 @@ def stick_figure(model: Model, solution: Solution, frames: int = 12, title: str 
         fig = Figure(figsize=(12, 3.5), layout="constrained")
         ax = fig.subplots()
     full = solution.full_cycle(model)
-    idx = np.linspace(0, full.nodes, frames + 1).round().astype(int)
+    idx = np.linspace(0, full.intervals, frames + 1).round().astype(int)
     for k in idx:
         draw_pose(ax, model, full.states[k, : model.nq], alpha=0.8)
     ax.axhline(0.0, color="0.4", lw=1)

@@ -136,12 +136,11 @@ class Tracking(CostTerm):
 
 def simulated_signals(model: Model, x):
     """All trackable signals of the model in gait_data.TRACKED order (rad, body weights)."""
-    grf = model.ground_reaction(x)[0] / model.params.body_weight
-    names = model.coordinate_names
+    grf = model.ground_reaction(x=x)["grf"] / model.params.body_weight
     out = []
-    for i, side in enumerate(("r", "l")):
-        out += [x[names.index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
-        out += [grf[2 * i], grf[2 * i + 1]]
+    for side in ("r", "l"):
+        out += [x[model.state_index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
+        out += [grf[model.grf_index(f"{g}_{side}")] for g in GRF_SIGNALS]
     return ca.vertcat(*out)
 
 

@@ -66,7 +66,7 @@ class GaitProblem:
         xl, xu = bounds.state_bounds(m, self.speed, self.duration[1])
         ul, uu = bounds.control_bounds(m)
         first_lb, first_ub = xl.copy(), xu.copy()
-        origin = m.state_names.index("trunk_x")
+        origin = m.state_index("trunk_x")
         first_lb[origin] = first_ub[origin] = 0.0
 
         def stage_parameters(tau):
@@ -75,8 +75,9 @@ class GaitProblem:
 
         path = path_lb = path_ub = None
         if self.max_vertical_grf_bw is not None:
-            grf = m.ground_reaction(x)[0] / m.params.body_weight
-            path = ca.Function("vertical_grf", [x], [ca.vertcat(grf[1], grf[3])])
+            grf = m.ground_reaction(x=x)["grf"] / m.params.body_weight
+            vertical = [grf[m.grf_index(f"grf_y_{side}")] for side in ("r", "l")]
+            path = ca.Function("vertical_grf", [x], [ca.vertcat(*vertical)])
             path_lb, path_ub = np.full(2, -np.inf), np.full(2, self.max_vertical_grf_bw)
 
         return OCP(

@@ -15,50 +15,51 @@ PENETRATION_GUESS = 0.008  # m, about what ten elements need to carry body weigh
 
 
 def data_guess(
-    model: Model, nodes: int, speed: float, duration: float, data: GaitData | None = None, activation: float = 0.05
+    model: Model, intervals: int, speed: float, duration: float, data: GaitData | None = None, activation: float = 0.05
 ) -> Trajectory:
-    """States on nodes + 1 points of the half cycle from the data's (default: Winter's) mean
-    joint angles: trunk
-    upright, hip height such that the lowest sole element is PENETRATION_GUESS deep,
-    velocities by periodic central differences, CE lengths in isometric balance at
-    ``activation``; controls equal to that activation."""
+    """States on the intervals + 1 nodes of the half cycle from the data's (default:
+    Winter's) mean joint angles: trunk upright, hip height such that the lowest sole element
+    is PENETRATION_GUESS deep, velocities by periodic central differences, CE lengths in
+    isometric balance at ``activation``; controls equal to that activation."""
     w = data if data is not None else winter_data()
-    tau = np.linspace(0.0, 1.0, nodes + 1)
-    names = model.coordinate_names
-    q = np.zeros((nodes + 1, model.nq))
-    q[:, 0] = speed * duration * tau
+    n = intervals
+    tau = np.linspace(0.0, 1.0, n + 1)
+    q = np.zeros((n + 1, model.nq))
+    q[:, model.state_index("trunk_x")] = speed * duration * tau
     for side in ("r", "l"):
         for j in ("hip", "knee", "ankle"):
-            q[:, names.index(f"{j}_{side}")] = w.at(f"{j}_{side}", 50.0 * tau)
-    for k in range(nodes + 1):
+            q[:, model.state_index(f"{j}_{side}")] = w.at(f"{j}_{side}", 50.0 * tau)
+    height = model.state_index("trunk_y")
+    for k in range(n + 1):
         kin = model.kinematics(q=q[k])
         lowest = min(float(np.min(np.asarray(kin[f"contact_points_{s}"])[1])) for s in ("r", "l"))
-        q[k, 1] = -lowest - PENETRATION_GUESS
-    # periodic central differences over the full cycle implied by symmetry
-    h = duration / nodes
+        q[k, height] = -lowest - PENETRATION_GUESS
+    # periodic central differences over the full cycle implied by symmetry: the node before
+    # the first is the last but one half a cycle earlier, the one after the last the second
+    # half a cycle later
+    h = duration / n
     qd = np.zeros_like(q)
-    mirror_q = model.state_mirror[: model.nq, : model.nq]
-    for k in range(nodes + 1):
-        prev = q[k - 1] if k > 0 else mirror_q @ q[nodes - 1] - np.eye(model.nq)[0] * speed * duration
-        nxt = q[k + 1] if k < nodes else mirror_q @ q[1] + np.eye(model.nq)[0] * speed * duration
+    for k in range(n + 1):
+        prev = q[k - 1] if k > 0 else model.half_cycle_later(q[n - 1], -speed * duration)
+        nxt = q[k + 1] if k < n else model.half_cycle_later(q[1], speed * duration)
         qd[k] = (nxt - prev) / (2 * h)
     iso = IsometricSolver(model)
-    lce = np.array([iso.lce(q[k], activation) for k in range(nodes + 1)])
-    a = np.full((nodes + 1, model.n_muscles), activation)
+    lce = np.array([iso.lce(q[k], activation) for k in range(n + 1)])
+    a = np.full((n + 1, model.n_muscles), activation)
     x = np.hstack([q, qd, lce, a])
-    u = np.full((nodes, model.nu), activation)
+    u = np.full((n, model.nu), activation)
     return Trajectory(x=x, u=u, duration=duration)
 
 
-def resample(traj: Trajectory, nodes: int) -> Trajectory:
-    """The same half cycle on another number of nodes (linear in normalized time)."""
+def resample(traj: Trajectory, intervals: int) -> Trajectory:
+    """The same half cycle on another number of intervals (linear in normalized time)."""
     old = traj.x.shape[0] - 1
-    if old == nodes:
+    if old == intervals:
         return traj
     t_old = np.linspace(0.0, 1.0, old + 1)
-    t_new = np.linspace(0.0, 1.0, nodes + 1)
+    t_new = np.linspace(0.0, 1.0, intervals + 1)
     x = np.column_stack([np.interp(t_new, t_old, traj.x[:, i]) for i in range(traj.x.shape[1])])
     tu_old = (np.arange(old) + 0.5) / old
-    tu_new = (np.arange(nodes) + 0.5) / nodes
+    tu_new = (np.arange(intervals) + 0.5) / intervals
     u = np.column_stack([np.interp(tu_new, tu_old, traj.u[:, i]) for i in range(traj.u.shape[1])])
     return Trajectory(x=x, u=u, duration=traj.duration)

@@ -21,10 +21,11 @@ import numpy as np
 
 from ..atomic import atomic_folder
 from ..model import Model
+from ..model.gait2d import GRF_NAMES
 
 TRAJECTORY_FILE = "trajectory.csv"
 META_FILE = "solution.json"
-GRF_COLUMNS = ("grf_x_r", "grf_y_r", "grf_x_l", "grf_y_l")
+GRF_COLUMNS = GRF_NAMES  # the model's ground reaction rows, by name
 FORMAT_VERSION = 1
 
 
@@ -47,12 +48,24 @@ class Solution:
         return bool(self.meta.get("converged", False))
 
     @property
-    def nodes(self) -> int:
+    def intervals(self) -> int:
+        """N: the solution has N intervals, N + 1 nodes (rows)."""
         return self.states.shape[0] - 1
+
+    @property
+    def nodes(self) -> int:
+        """The same as ``intervals`` (the name solution.json's key keeps)."""
+        return self.intervals
 
     @property
     def duration(self) -> float:
         return float(self.time[-1] - self.time[0])
+
+    @property
+    def advance(self) -> float:
+        """How far the body moves forward over the solution [m] (trunk_x, last minus first)."""
+        x = self.column("trunk_x")
+        return float(x[-1] - x[0])
 
     def column(self, name: str) -> np.ndarray:
         if name in self.state_names:
@@ -67,10 +80,9 @@ class Solution:
     def full_cycle(self, model: Model) -> "Solution":
         """The whole gait cycle (2N + 1 nodes) from the half cycle by bilateral symmetry:
         the second half is the mirror image of the first, advanced by speed * T."""
-        advance = self.column("trunk_x")[-1] - self.column("trunk_x")[0]
         return Solution(
             np.concatenate([self.time, self.time[1:] + self.duration]),
-            np.vstack([self.states, model.half_cycle_later(self.states[1:], advance)]),
+            np.vstack([self.states, model.half_cycle_later(self.states[1:], self.advance)]),
             np.vstack([self.controls, self.controls[1:] @ model.control_mirror.T]),
             np.vstack([self.grf, self.grf[1:][:, [GRF_COLUMNS.index(_other_grf(c)) for c in GRF_COLUMNS]]]),
             self.state_names,
@@ -129,7 +141,7 @@ def _check_node_count(folder: Path, meta: dict, rows: int) -> None:
         raise SolutionError(f"result folder '{folder}': {META_FILE} nodes: must be a whole number >= 1, got {nodes!r}")
     if rows != nodes + 1:
         raise SolutionError(
-            f"result folder '{folder}': {TRAJECTORY_FILE} has {rows} rows, {META_FILE} says {nodes} nodes ({nodes + 1} rows)"
+            f"result folder '{folder}': {TRAJECTORY_FILE} has {rows} rows, {META_FILE} says {nodes} intervals ({nodes + 1} rows)"
         )
 
 

@@ -82,7 +82,7 @@ def _rows_missing(folder):
 
 @pytest.mark.parametrize(
     "damage, words",
-    [(_json_array, "solution.json is not a JSON object"), (_rows_missing, "trajectory.csv has 8 rows, solution.json says 10 nodes")],
+    [(_json_array, "solution.json is not a JSON object"), (_rows_missing, "trajectory.csv has 8 rows, solution.json says 10 intervals (11 rows)")],
 )
 def test_broken_guess_folders(tmp_path, capsys, guess, damage, words):
     damage(guess)
