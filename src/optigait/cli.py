@@ -51,10 +51,8 @@ def _load_model(args: argparse.Namespace, symmetric: bool = True):
 def cmd_model(args: argparse.Namespace) -> int:
     """Print the model summary, solve quiet standing and draw the standing model and its
     isometric joint-moment curves."""
-    import numpy as np
-
     from .model.isometric import isometric_curves
-    from .model.statics import standing_posture
+    from .model.statics import standing_measures, standing_posture
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
 
@@ -63,15 +61,15 @@ def cmd_model(args: argparse.Namespace) -> int:
     print(model.summary())
     t0 = time.perf_counter()
     st = standing_posture(model)
-    grf = model.ground_reaction(x=st.x)["grf"]
-    vertical = float(grf[1] + grf[3])
+    seconds = time.perf_counter() - t0
+    sm = standing_measures(model, st.x)
     print(
-        f"standing: {'converged' if st.converged else 'NOT CONVERGED'} ({st.status}) in {time.perf_counter() - t0:.2f} s; "
-        f"hip height {st.x[1]:.3f} m, knee {np.degrees(st.x[4]):.1f} deg, ankle {np.degrees(st.x[5]):.1f} deg; "
-        f"vertical GRF {vertical:.2f} N = {vertical / model.params.body_weight:.5f} body weights"
+        f"standing: {'converged' if st.converged else 'NOT CONVERGED'} ({st.status}) in {seconds:.2f} s; "
+        f"hip height {sm.hip_height_m:.3f} m, knee {sm.knee_deg:.1f} deg, ankle {sm.ankle_deg:.1f} deg; "
+        f"vertical GRF {sm.vertical_grf_n:.2f} N = {sm.vertical_grf_bw:.5f} body weights"
     )
     out.mkdir(parents=True, exist_ok=True)
-    files = [save_standing_figure(model, st.x, out / "standing.png", grf=vertical)]
+    files = [save_standing_figure(model, st.x, out / "standing.png", grf=sm.vertical_grf_n)]
     if not args.no_isometric:
         print("isometric joint moments: computing hip, knee, ankle curves ...", flush=True)
         curves = {j: isometric_curves(model, j) for j in ("hip", "knee", "ankle")}
@@ -100,14 +98,13 @@ def _settings(args: argparse.Namespace):
 
 
 def _costs(args: argparse.Namespace):
-    from .problem.costs import CostError, Effort, family_cost
+    from .problem.costs import CostError, custom_cost, family_cost
 
     try:
         family = family_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
         if args.p is not None or args.weighting is not None:
             p = args.p if args.p is not None else family.exponent
-            weighting = args.weighting or family.weighting
-            return [Effort(exponent=p, weighting=weighting, name=f"p{p:g}_{weighting}")]
+            return [custom_cost(p, args.weighting or family.weighting)]
         return [family]
     except CostError as exc:
         msg = str(exc)
@@ -152,14 +149,11 @@ def _creatable(parent: Path, target: Path, option: str) -> None:
 
 
 def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
-    from .analysis.metrics import gait_metrics
+    from .analysis.metrics import metrics_or_error
     from .plots.gait import save_solution_figures
     from .results.solution import META_FILE
 
-    try:
-        sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
-    except (ValueError, IndexError) as exc:  # a failed solve may have no stance phase
-        sol.meta["metrics"] = {"error": str(exc)}
+    sol.meta["metrics"] = metrics_or_error(model, sol)
     sol.meta["variant"] = _variant(args).to_dict()
     figures = {}
     if not args.no_figures:

@@ -101,7 +101,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "convergence": result.convergence,
         "model": {"name": model.params.name, "digest": model.params.digest(), "parameters": model.params.to_dict()},
         "versions": versions(),
-        "units": {"time": "s", "trunk_x": "m", "trunk_y": "m", "angles": "rad", "lce": "Lceopt", "a": "1", "u": "1", "grf": "N"},
+        "units": {"time": "s", **model.units},  # of every column of trajectory.csv
     }
     return Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
 

@@ -100,6 +100,15 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
     )
 
 
+def metrics_or_error(model: Model, sol: Solution) -> dict:
+    """The gait metrics for solution.json, or ``{"error": why}`` where they cannot be
+    computed (a failed solve may have no stance phase)."""
+    try:
+        return gait_metrics(model, sol).as_dict()
+    except (ValueError, IndexError) as exc:
+        return {"error": str(exc)}
+
+
 def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list[int]) -> dict:
     """How the right foot meets the ground: sole angle and loaded half of the sole at the
     first stance sample, time to foot-flat and to the impact peak, tibialis anterior activity."""

@@ -86,6 +86,15 @@ class Model:
         return [f"u_{n}" for n in self.muscle_names]
 
     @property
+    def units(self) -> dict[str, str]:
+        """The unit of every named quantity: states, controls (excitations) and GRF rows."""
+        return {
+            **dict(zip(self.state_names, self.state_units)),
+            **{n: "1" for n in self.control_names},
+            **{n: "N" for n in self.grf_names},
+        }
+
+    @property
     def grf_names(self) -> list[str]:
         """The rows of ``ground_reaction(x)["grf"]``: grf_x_r, grf_y_r, grf_x_l, grf_y_l [N]."""
         return list(GRF_NAMES)

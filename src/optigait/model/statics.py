@@ -22,6 +22,30 @@ class Standing:
     residual_norm: float  # max |implicit residual| at x, xdot = 0, u = a
 
 
+@dataclass(frozen=True)
+class StandingMeasures:
+    """What a standing state shows: hip height, right knee and ankle angle, and the vertical
+    ground reaction of both feet together, which balances body weight when standing is solved."""
+
+    hip_height_m: float
+    knee_deg: float  # right knee, + hyperextension
+    ankle_deg: float  # right ankle, + dorsiflexion
+    vertical_grf_n: float
+    vertical_grf_bw: float
+
+
+def standing_measures(model: Model, x: np.ndarray) -> StandingMeasures:
+    grf = np.asarray(model.ground_reaction(x=x)["grf"]).ravel()
+    vertical = float(grf[model.grf_index("grf_y_r")] + grf[model.grf_index("grf_y_l")])
+    return StandingMeasures(
+        hip_height_m=float(x[model.state_index("trunk_y")]),
+        knee_deg=float(np.degrees(x[model.state_index("knee_r")])),
+        ankle_deg=float(np.degrees(x[model.state_index("ankle_r")])),
+        vertical_grf_n=vertical,
+        vertical_grf_bw=vertical / model.params.body_weight,
+    )
+
+
 def standing_posture(model: Model, height_guess: float = 0.93) -> Standing:
     """A quiet-standing state: both feet on the ground, all velocities zero.
 

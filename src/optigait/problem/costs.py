@@ -8,6 +8,7 @@ durations and the paper's Eq. 9 is literally one term:
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
@@ -88,6 +89,13 @@ class Effort(CostTerm):
 
     def describe(self) -> dict:
         return {"name": self.name, "weight": self.weight, "type": "effort", "p": self.exponent, "weighting": self.weighting}
+
+
+def custom_cost(p: float, weighting: str = "unit", name: str | None = None) -> Effort:
+    """An Eq. 9 cost of any exponent and weighting; unnamed, it is called ``p<p>_<weighting>``
+    (p5_volume). Raises CostError naming ``p`` or ``weighting``."""
+    effort = Effort(exponent=p, weighting=weighting)  # checks p and weighting before naming
+    return dataclasses.replace(effort, name=name if name is not None else f"p{p:g}_{weighting}")
 
 
 def family_cost(name: str) -> Effort:

@@ -18,11 +18,11 @@ import numpy as np
 
 from ..atomic import atomic_file
 from ..model import Model
+from ..model.ground import centre_of_pressure_path
 from .solution import Solution
 
 # column prefixes per foot, as in OpenSim's examples; ExternalLoads refers to them
 GRF_PREFIX = {"r": "", "l": "1_"}
-MIN_COP_LOAD = 1.0  # N: below this vertical force the centre of pressure is undefined
 
 
 def _write_mot(path: Path, name: str, columns: list[str], data: np.ndarray, in_degrees: bool) -> Path:
@@ -37,22 +37,10 @@ def _write_mot(path: Path, name: str, columns: list[str], data: np.ndarray, in_d
 
 def write_kinematics_mot(model: Model, sol: Solution, path: str | Path) -> Path:
     full = sol.full_cycle(model)
-    q = full.states[:, : model.nq].copy()
-    q[:, 2:] = np.degrees(q[:, 2:])
+    q = full.states[:, model.slices()["q"]].copy()
+    angles = [i for i, unit in enumerate(model.state_units[: model.nq]) if unit == "rad"]
+    q[:, angles] = np.degrees(q[:, angles])
     return _write_mot(Path(path), "optigait_kinematics", ["time"] + model.coordinate_names, np.column_stack([full.time, q]), True)
-
-
-def centre_of_pressure(model: Model, x: np.ndarray, side: str) -> float:
-    """x of the point on the ground (y = 0) where the foot's total force has the same moment
-    about Z as its ten element forces: px = (sum x_i fy_i - sum y_i fx_i) / Fy. Elements sit a
-    few mm below y = 0, so leaving out the fx term would misplace the moment by fx * depth."""
-    out = model.ground_reaction(x=x)
-    fx = np.asarray(out[f"fx_{side}"]).ravel()
-    fy = np.asarray(out[f"fy_{side}"]).ravel()
-    pts = np.asarray(model.kinematics(q=x[: model.nq])[f"contact_points_{side}"])
-    if fy.sum() < MIN_COP_LOAD:  # swing: no load to place, keep the point under the foot
-        return float(np.mean(pts[0]))
-    return float((pts[0] @ fy - pts[1] @ fx) / fy.sum())
 
 
 def write_grf_mot(model: Model, sol: Solution, path: str | Path) -> Path:
@@ -61,7 +49,7 @@ def write_grf_mot(model: Model, sol: Solution, path: str | Path) -> Path:
     data = [full.time]
     zero = np.zeros_like(full.time)
     for side in ("r", "l"):
-        px = np.array([centre_of_pressure(model, x, side) for x in full.states])
+        px = centre_of_pressure_path(model, full.states, side)
         prefix = f"{GRF_PREFIX[side]}ground_force"
         cols += [f"{prefix}_v{a}" for a in "xyz"] + [f"{prefix}_p{a}" for a in "xyz"]
         data += [full.column(f"grf_x_{side}"), full.column(f"grf_y_{side}"), zero, px, zero, zero]

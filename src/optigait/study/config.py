@@ -31,7 +31,7 @@ from pathlib import Path
 
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
-from ..problem.costs import COST_FAMILY, CostError, Effort, family_cost
+from ..problem.costs import COST_FAMILY, CostError, Effort, custom_cost, family_cost
 from ..settings import FIELDS, Settings, SettingsError
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
@@ -48,6 +48,9 @@ class CustomCost:
     name: str
     p: float
     weighting: str = "unit"
+
+    def cost(self) -> Effort:
+        return custom_cost(self.p, self.weighting, self.name)
 
 
 @dataclass(frozen=True)
@@ -68,7 +71,7 @@ class StudyConfig:
             if names.count(c.name) > 1:
                 raise StudyConfigError(f"custom.name: {c.name!r} is given {names.count(c.name)} times (each custom cost needs its own name)")
             try:
-                Effort(exponent=c.p, weighting=c.weighting, name=c.name)
+                c.cost()
             except CostError as exc:
                 raise StudyConfigError(f"custom.{exc}") from None
         if not self.costs:
@@ -116,7 +119,7 @@ class StudyConfig:
     def cost(self, name: str):
         for c in self.custom:
             if c.name == name:
-                return Effort(exponent=c.p, weighting=c.weighting, name=c.name)
+                return c.cost()
         return family_cost(name)
 
     def to_dict(self) -> dict:

@@ -86,7 +86,7 @@ def finished(study: Path, task: Task, digest: str) -> dict | None:
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
-    from ..analysis.metrics import gait_metrics
+    from ..analysis.metrics import metrics_or_error
     from ..pipeline import guess_from_solution, solve_gait, track
     from .config import config_from_dict
 
@@ -116,10 +116,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
             )
             sol.meta["guess_converged"] = guess.converged
         sol.meta["variant"] = config.variant(task.variant).to_dict()
-        try:
-            sol.meta["metrics"] = gait_metrics(model, sol).as_dict()
-        except (ValueError, IndexError) as exc:
-            sol.meta["metrics"] = {"error": str(exc)}
+        sol.meta["metrics"] = metrics_or_error(model, sol)
         sol.meta["task"] = dict(asdict(task), digest=digest)
         sol.save(folder)
         return dict(sol.meta, skipped=False)

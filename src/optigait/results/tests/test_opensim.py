@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 
 from optigait.model import Model
+from optigait.model.ground import MIN_COP_LOAD, centre_of_pressure
 from optigait.model.skeleton import Skeleton
 from optigait.problem import bounds
 from optigait.problem.guess import data_guess
 from optigait.results import Solution
-from optigait.results.mot import MIN_COP_LOAD, centre_of_pressure, write_external_loads, write_grf_mot, write_kinematics_mot
+from optigait.results.mot import write_external_loads, write_grf_mot, write_kinematics_mot
 from optigait.results.osim import write_osim
 
 # find_spec, not import: opensim's bundled CasADi must not be loaded into this process
@@ -40,7 +41,7 @@ def exported(model, tmp_path_factory):
     lowered 1 cm so that the lowest sole point is 18 mm deep and stance forces reach body
     weight size."""
     g = data_guess(model, 20, SPEED, HALF_CYCLE)
-    g.x[:, 1] -= 0.01
+    g.x[:, model.state_index("trunk_y")] -= 0.01
     grf = np.array([np.asarray(model.ground_reaction(x)[0]).ravel() for x in g.x])
     sol = Solution(np.linspace(0.0, HALF_CYCLE, 21), g.x, np.vstack([g.u[-1:], g.u]), grf, model.state_names, model.control_names, {})
     folder = tmp_path_factory.mktemp("osim")
