@@ -143,41 +143,19 @@ class Model:
 
     # ----------------------------------------------------------------- expressions
     def _build(self) -> None:
-        p, m = self.params, self.muscle
+        """The model's expressions, once, and every Function made from them."""
         x = ca.SX.sym("x", self.nx)
         xdot = ca.SX.sym("xdot", self.nx)
         u = ca.SX.sym("u", self.nu)
         sl = self.slices()
-        q, qd, lce, a = x[sl["q"]], x[sl["qdot"]], x[sl["lce"]], x[sl["a"]]
-        qdd = xdot[sl["qdot"]]
-        sk = Skeleton(p, q)
+        q, qd, lce = x[sl["q"]], x[sl["qdot"]], x[sl["lce"]]
+        sk = Skeleton(self.params, q)
         lmt, f_see, m_muscle, m_passive = self._joint_moments(q, qd, lce)
         moments = m_muscle + m_passive
         points, fx_el, fy_el, q_contact = self._contact(sk, q, qd)
         grf = ca.vertcat(*[ca.sum1(f[side]) for side in SIDES for f in (fx_el, fy_el)])  # in GRF_NAMES order
-
         q_gen = ca.vertcat(ca.SX.zeros(3), moments) + q_contact
-        inertial = sk.inertial_forces(qd, qdd, p.gravity)
-        r_kin = xdot[sl["q"]] - qd
-        r_dyn = inertial - q_gen
-        lcedot = xdot[sl["lce"]]
-        r_mus = mus.contraction_residual(a, lce, lcedot, lmt, m)
-        r_act = xdot[sl["a"]] - mus.activation_rate(u, a, m)
-        # common-subexpression elimination: the body-by-body Jacobians share most terms
-        residual = ca.cse(ca.vertcat(r_kin, r_dyn, r_mus, r_act))
-
-        self.implicit = ca.Function(
-            "implicit", [x, xdot, u], [residual], ["x", "xdot", "u"], ["residual"]
-        )
-
-        # explicit dynamics: qdd from M qdd = Q - c, lcedot from the contraction equation
-        mass = ca.jacobian(inertial, qdd)
-        bias = ca.substitute(inertial, qdd, ca.SX.zeros(NQ)) - q_gen
-        qdd_explicit = ca.solve(mass, -bias)
-        lcedot_explicit = mus.contraction_velocity(a, lce, lmt, m)
-        xdot_explicit = ca.cse(ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m)))
-        self.explicit = ca.Function("explicit", [x, u], [xdot_explicit], ["x", "u"], ["xdot"])
-        self.mass_matrix = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
+        self._dynamics(sk, x, xdot, u, q_gen, lmt)
         self.kinematics = self._kinematics(sk, q, points)
         self.ground_reaction = ca.Function(
             "ground_reaction",
@@ -191,7 +169,35 @@ class Model:
         )
         self.muscle_forces = ca.Function("muscle_forces", [x], [f_see], ["x"], ["force"])
         self.muscle_tendon_lengths = ca.Function("muscle_tendon_lengths", [q], [lmt], ["q"], ["lmt"])
-        self.energy = ca.Function("energy", [q, qd], [sk.energy(qd, p.gravity)], ["q", "qdot"], ["energy"])
+        self.energy = ca.Function("energy", [q, qd], [sk.energy(qd, self.params.gravity)], ["q", "qdot"], ["energy"])
+
+    def _dynamics(self, sk: Skeleton, x, xdot, u, q_gen, lmt) -> None:
+        """``implicit`` (the residual of the module docstring), and ``explicit`` and
+        ``mass_matrix`` from the same expressions. ``q_gen``: the generalised forces of
+        muscles, passive joints and contact; ``lmt``: muscle-tendon lengths."""
+        m, sl = self.muscle, self.slices()
+        q, qd, lce, a = x[sl["q"]], x[sl["qdot"]], x[sl["lce"]], x[sl["a"]]
+        qdd = xdot[sl["qdot"]]
+        inertial = sk.inertial_forces(qd, qdd, self.params.gravity)
+        r_kin = xdot[sl["q"]] - qd
+        r_dyn = inertial - q_gen
+        lcedot = xdot[sl["lce"]]
+        r_mus = mus.contraction_residual(a, lce, lcedot, lmt, m)
+        r_act = xdot[sl["a"]] - mus.activation_rate(u, a, m)
+        # common-subexpression elimination: the body-by-body Jacobians share most terms
+        residual = ca.cse(ca.vertcat(r_kin, r_dyn, r_mus, r_act))
+        self.implicit = ca.Function(
+            "implicit", [x, xdot, u], [residual], ["x", "xdot", "u"], ["residual"]
+        )
+
+        # explicit dynamics: qdd from M qdd = Q - c, lcedot from the contraction equation
+        mass = ca.jacobian(inertial, qdd)
+        bias = ca.substitute(inertial, qdd, ca.SX.zeros(NQ)) - q_gen
+        qdd_explicit = ca.solve(mass, -bias)
+        lcedot_explicit = mus.contraction_velocity(a, lce, lmt, m)
+        xdot_explicit = ca.cse(ca.vertcat(qd, qdd_explicit, lcedot_explicit, mus.activation_rate(u, a, m)))
+        self.explicit = ca.Function("explicit", [x, u], [xdot_explicit], ["x", "u"], ["xdot"])
+        self.mass_matrix = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
 
     def _joint_moments(self, q, qd, lce):
         """Muscle-tendon lengths, tendon forces [N], and the muscle and passive joint moments [N m]."""

@@ -36,15 +36,27 @@ def main(folder: Path) -> dict:
     table = osim.TimeSeriesTable(str(folder / "kinematics.mot"))
     out["labels"] = list(table.getColumnLabels())
     out["in_degrees"] = table.getTableMetaDataAsString("inDegrees")
-    # the conversion OpenSim's tools apply (IK/ID/analyses and Moco's table processors)
-    motion = osim.Storage(str(folder / "kinematics.mot"))
-    model.getSimbodyEngine().convertDegreesToRadians(motion)
     coords = model.getCoordinateSet()
     names = [coords.get(i).getName() for i in range(coords.getSize())]
     out["coordinates"] = {n: {"range": [coords.get(n).getRangeMin(), coords.get(n).getRangeMax()]} for n in names}
+    rows = _rows(model, state, folder / "kinematics.mot", names)
+    out["coordinate_names"] = names
+    out["rows"] = rows
+    out["moment_arms"] = _moment_arms(model, state, names)
+    bodies = model.getBodySet()
+    out["bodies"] = {bodies.get(i).getName(): bodies.get(i).getMass() for i in range(bodies.getSize())}
+    out["external_forces"] = _external_forces(folder, rows)
+    return out
+
+
+def _rows(model, state, mot: Path, names: list[str]) -> list[dict]:
+    """Each row of the motion, as OpenSim's tools read it (IK/ID/analyses and Moco's table
+    processors convert degrees so), posed: coordinates, joint and marker positions, centres of mass."""
+    motion = osim.Storage(str(mot))
+    model.getSimbodyEngine().convertDegreesToRadians(motion)
+    coords, bodies = model.getCoordinateSet(), model.getBodySet()
     arr = motion.getColumnLabels()
     labels = [arr.get(i) for i in range(arr.getSize())]
-    bodies = model.getBodySet()
     rows = []
     for r in range(motion.getSize()):
         vec = motion.getStateVector(r)
@@ -64,20 +76,27 @@ def main(folder: Path) -> dict:
             for i in range(bodies.getSize())
         }
         rows.append(row)
-    out["coordinate_names"] = names
-    out["rows"] = rows
-    # moment arms at the neutral pose (all coordinates zero but the hip height)
+    return rows
+
+
+def _moment_arms(model, state, names: list[str]) -> dict:
+    """Every muscle's moment arms at the neutral pose (all coordinates zero but the hip height)."""
+    coords = model.getCoordinateSet()
     for n in names:
         coords.get(n).setValue(state, 0.0 if n != "trunk_y" else 1.0, False)
     model.realizePosition(state)
     forces = model.getForceSet()
+    arms = {}
     for i in range(forces.getSize()):
         act = osim.PathActuator.safeDownCast(forces.get(i))
         path = act.getPath()
-        out["moment_arms"][act.getName()] = {c: path.computeMomentArm(state, coords.get(c)) for c in JOINT_COORDINATES}
-    out["bodies"] = {bodies.get(i).getName(): bodies.get(i).getMass() for i in range(bodies.getSize())}
-    # ground reactions through OpenSim's ExternalLoads reader, as forces of a model (an
-    # ExternalForce builds its force and point functions from the data when connected)
+        arms[act.getName()] = {c: path.computeMomentArm(state, coords.get(c)) for c in JOINT_COORDINATES}
+    return arms
+
+
+def _external_forces(folder: Path, rows: list[dict]) -> dict:
+    """The ground reactions through OpenSim's ExternalLoads reader, as forces of a model (an
+    ExternalForce builds its force and point functions from the data when connected)."""
     loads = osim.ExternalLoads(str(folder / "gait2d_external_loads.xml"), True)
     grf = osim.Storage(str(folder / loads.getDataFileName()))
     loaded = osim.Model(str(folder / "gait2d.osim"))
@@ -88,7 +107,7 @@ def main(folder: Path) -> dict:
         loaded.addForce(ef)
         applied.append(ef)
     loaded.initSystem()
-    out["external_forces"] = {
+    return {
         ef.getName(): {
             "body": ef.getAppliedToBodyName(),
             "force": [xy(ef.getForceAtTime(row["time"])) for row in rows],
@@ -96,7 +115,6 @@ def main(folder: Path) -> dict:
         }
         for ef in applied
     }
-    return out
 
 
 if __name__ == "__main__":
