@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..settings import MAX_SPEED
+from ..settings import FIELD
 from .gait_data import OPTIONAL, REQUIRED, GaitData, GaitDataError
 
 DEFAULT_SD = {"angle": np.radians(5.0), "grf": 0.05}  # rad, body weights: Winter's typical SDs
@@ -150,8 +150,9 @@ def read_gait_data(
         if "trunk_x" not in columns:
             raise GaitDataError(f"{where}: no trunk_x column to take the speed from; give the speed (--speed)")
         speed = float(np.interp(time[0] + duration, time, columns["trunk_x"]) - columns["trunk_x"][0]) / duration
-    if not (isinstance(speed, (int, float)) and 0.0 < speed <= MAX_SPEED):
-        raise GaitDataError(f"{where}: speed must be in (0, {MAX_SPEED:g}] m/s, got {speed!r} (from trunk_x, [data] or --speed)")
+    wrong = FIELD["speed"].problem(speed)  # the solve setting's own rule
+    if wrong:
+        raise GaitDataError(f"{where}: speed {wrong} (from trunk_x, [data] or --speed)")
     mean, sd = {}, {}
     for s in REQUIRED + OPTIONAL:
         if s in columns:
