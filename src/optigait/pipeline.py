@@ -7,7 +7,6 @@ import dataclasses
 import os
 import platform
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
@@ -17,49 +16,15 @@ import scipy
 
 from . import __version__
 from .model import Model
-from .problem.costs import TRACKING_EFFORT_WEIGHT, CostTerm, tracking_cost
-from .problem.gait import MAX_SPEED, GaitProblem
+from .problem.costs import CostTerm, tracking_cost
+from .problem.gait import GaitProblem
 from .problem.gait_data import GaitData
 from .problem.guess import data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
+from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory
-
-DEFAULT_DURATION_BOUNDS = (0.3, 0.9)  # s, half cycle
-MIN_NODES = 5
-
-
-class SettingsError(ValueError):
-    """Invalid solve settings; the message names the option."""
-
-
-@dataclass(frozen=True)
-class Settings:
-    speed: float = 1.1
-    nodes: int = 50
-    scheme: str = "euler"
-    duration_bounds: tuple[float, float] = DEFAULT_DURATION_BOUNDS
-    tolerance: float = 1e-6
-    max_iterations: int = 3000
-    tracking_effort_weight: float = TRACKING_EFFORT_WEIGHT
-
-    def __post_init__(self):
-        if self.scheme not in SCHEMES:
-            raise SettingsError(f"--scheme: unknown scheme {self.scheme!r} (allowed: {', '.join(SCHEMES)})")
-        if isinstance(self.nodes, bool) or not isinstance(self.nodes, int) or self.nodes < MIN_NODES:
-            raise SettingsError(f"--nodes: must be a whole number >= {MIN_NODES}, got {self.nodes!r}")
-        if not (isinstance(self.speed, (int, float)) and 0.0 < self.speed <= MAX_SPEED):
-            raise SettingsError(f"--speed: must be in (0, {MAX_SPEED:g}] m/s, got {self.speed!r}")
-        if not (0 < self.tolerance < 1):
-            raise SettingsError(f"--tol: must be in (0, 1), got {self.tolerance!r}")
-        if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) or self.max_iterations < 1:
-            raise SettingsError(f"--max-iter: must be a whole number >= 1, got {self.max_iterations!r}")
-        if not (isinstance(self.tracking_effort_weight, (int, float)) and 0.0 <= self.tracking_effort_weight < 1e3):
-            raise SettingsError(f"--tracking-effort-weight: must be in [0, 1000), got {self.tracking_effort_weight!r}")
-
-    def ipopt(self) -> dict:
-        return {"tol": self.tolerance, "max_iter": self.max_iterations}
 
 
 def versions() -> dict[str, str]:
@@ -75,9 +40,10 @@ def versions() -> dict[str, str]:
 def guess_from_solution(sol: Solution, settings: Settings) -> Trajectory:
     """An earlier solution as an initial guess: resampled to the mesh, stretched to the speed."""
     x = sol.states.copy()
-    old_speed = (x[-1, 0] - x[0, 0]) / sol.duration
+    old_speed = sol.advance / sol.duration
     if old_speed > 0:
-        x[:, 0] = x[0, 0] + (x[:, 0] - x[0, 0]) * settings.speed / old_speed
+        forward = sol.state_names.index("trunk_x")
+        x[:, forward] = x[0, forward] + (x[:, forward] - x[0, forward]) * settings.speed / old_speed
         x[:, sol.state_names.index("trunk_x_dot")] *= settings.speed / old_speed
     traj = Trajectory(x=x, u=sol.controls[1:], duration=sol.duration)
     return resample(traj, settings.nodes)
@@ -114,7 +80,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
     n = traj.x.shape[0] - 1
     time = np.linspace(0.0, traj.duration, n + 1)
     controls = np.vstack([model.mirror_control(traj.u[-1]), traj.u])
-    grf = np.array([np.asarray(model.ground_reaction(traj.x[k])[0]).ravel() for k in range(n + 1)])
+    grf = np.array([np.asarray(model.ground_reaction(x=traj.x[k])["grf"]).ravel() for k in range(n + 1)])
     meta = {
         "kind": kind,
         "status": result.status,
@@ -135,7 +101,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "convergence": result.convergence,
         "model": {"name": model.params.name, "digest": model.params.digest(), "parameters": model.params.to_dict()},
         "versions": versions(),
-        "units": {"time": "s", "trunk_x": "m", "trunk_y": "m", "angles": "rad", "lce": "Lceopt", "a": "1", "u": "1", "grf": "N"},
+        "units": {"time": "s", **model.units},  # of every column of trajectory.csv
     }
     return Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
 

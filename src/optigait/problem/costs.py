@@ -8,6 +8,7 @@ durations and the paper's Eq. 9 is literally one term:
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
@@ -15,6 +16,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model
+from ..settings import TRACKING_EFFORT_WEIGHT
 from .gait_data import ANGLE_SIGNALS, GRF_SIGNALS, TRACKED, GaitData
 from .winter import winter_data
 
@@ -89,6 +91,13 @@ class Effort(CostTerm):
         return {"name": self.name, "weight": self.weight, "type": "effort", "p": self.exponent, "weighting": self.weighting}
 
 
+def custom_cost(p: float, weighting: str = "unit", name: str | None = None) -> Effort:
+    """An Eq. 9 cost of any exponent and weighting; unnamed, it is called ``p<p>_<weighting>``
+    (p5_volume). Raises CostError naming ``p`` or ``weighting``."""
+    effort = Effort(exponent=p, weighting=weighting)  # checks p and weighting before naming
+    return dataclasses.replace(effort, name=name if name is not None else f"p{p:g}_{weighting}")
+
+
 def family_cost(name: str) -> Effort:
     """J1..J8 of the paper."""
     if name not in COST_FAMILY:
@@ -135,20 +144,12 @@ class Tracking(CostTerm):
 
 def simulated_signals(model: Model, x):
     """All trackable signals of the model in gait_data.TRACKED order (rad, body weights)."""
-    grf = model.ground_reaction(x)[0] / model.params.body_weight
-    names = model.coordinate_names
+    grf = model.ground_reaction(x=x)["grf"] / model.params.body_weight
     out = []
-    for i, side in enumerate(("r", "l")):
-        out += [x[names.index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
-        out += [grf[2 * i], grf[2 * i + 1]]
+    for side in ("r", "l"):
+        out += [x[model.state_index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
+        out += [grf[model.grf_index(f"{g}_{side}")] for g in GRF_SIGNALS]
     return ca.vertcat(*out)
-
-
-# Weight of the p = 2 effort term beside Winter tracking: the largest that keeps every tracked
-# signal within 1 SD (RMS), as the paper asks of its tracking solution (bench/tracking_weight.py,
-# 50 nodes: worst signal 0.50 SD at 0.1, 0.60 at 10, 0.73 at 30, 1.05 at 100). More weight means
-# less co-contraction in the guess of every prediction (peak activation 0.91 at 0.1, 0.66 at 30).
-TRACKING_EFFORT_WEIGHT = 30.0
 
 
 def tracking_cost(data: GaitData | None = None, effort_weight: float = TRACKING_EFFORT_WEIGHT) -> list[CostTerm]:
