@@ -7,6 +7,7 @@ Dask cluster. Prints the wall time, the per-solve figures and the report's verdi
 from __future__ import annotations
 
 import argparse
+import csv
 import os
 import shutil
 import statistics
@@ -17,7 +18,10 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 from optigait.study.config import StudyConfig  # noqa: E402
 from optigait.study.report import build_report, comparison  # noqa: E402
 from optigait.study.runner import run_study  # noqa: E402
-from optigait.study.summary import read_rows  # noqa: E402
+from optigait.solve import OBJECTIVE_RTOL  # noqa: E402
+from optigait.study.summary import KNEE_FLEXION_THRESHOLD_DEG, kept, read_rows  # noqa: E402
+
+REFERENCE = os.path.join(os.path.dirname(__file__), "reference", "paper_study.csv")
 
 
 def main() -> None:
@@ -44,6 +48,30 @@ def main() -> None:
     print("\nCompared with the paper:")
     for line in comparison(rows):
         print(f"  - {line}")
+    _same_optima(rows)
+
+
+def _same_optima(rows: list[dict]) -> None:
+    """Each cost's kept solution against the one the earlier solver path kept
+    (bench/reference/paper_study.csv): the same optimum means the objective within the
+    convergence rule's tolerance, or lower, and the same knee-flexion class."""
+    with open(REFERENCE) as f:
+        reference = {r["cost"]: r for r in csv.DictReader(line for line in f if not line.startswith("#"))}
+    print(f"\nKept solutions against {REFERENCE} (commit 33ce604):")
+    print(f"{'cost':5s} {'objective ref':>14s} {'objective now':>14s} {'change':>9s} {'knee ref':>8s} {'knee now':>8s} verdict")
+    same = 0
+    for r in kept(rows).values():
+        ref = reference.get(r["cost"])
+        if ref is None or r["objective"] is None:
+            continue
+        f_ref, f_now = float(ref["objective"]), r["objective"]
+        change = (f_now - f_ref) / abs(f_ref)
+        k_ref, k_now = float(ref["peak_stance_knee_flexion_deg"]), r["peak_stance_knee_flexion_deg"]
+        same_class = (k_ref >= KNEE_FLEXION_THRESHOLD_DEG) == (k_now >= KNEE_FLEXION_THRESHOLD_DEG)
+        verdict = "same" if abs(change) < OBJECTIVE_RTOL and same_class else "lower objective" if change < 0 and same_class else "DIFFERENT"
+        same += verdict != "DIFFERENT"
+        print(f"{r['cost']:5s} {f_ref:14.6e} {f_now:14.6e} {change:+9.1e} {k_ref:8.1f} {k_now:8.1f} {verdict}")
+    print(f"{same} of {len(reference)} costs: the same optimum or a lower one in the same knee class")
 
 
 if __name__ == "__main__":

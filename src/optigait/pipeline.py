@@ -4,6 +4,7 @@ turn the numbers back into a self-describing Solution. Used by the CLI and the s
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 import os
 import platform
 import sys
@@ -19,12 +20,12 @@ from .model import Model
 from .problem.costs import CostTerm, tracking_cost
 from .problem.gait import GaitProblem
 from .problem.gait_data import GaitData
-from .problem.guess import data_guess, resample
+from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
-from .transcription import SCHEMES, Trajectory
+from .transcription import SCHEMES, Trajectory, Transcription
 
 
 def versions() -> dict[str, str]:
@@ -38,31 +39,37 @@ def versions() -> dict[str, str]:
 
 
 def guess_from_solution(sol: Solution, settings: Settings) -> Trajectory:
-    """An earlier solution as an initial guess: resampled to the mesh, stretched to the speed."""
-    x = sol.states.copy()
-    old_speed = sol.advance / sol.duration
-    if old_speed > 0:
-        forward = sol.state_names.index("trunk_x")
-        x[:, forward] = x[0, forward] + (x[:, forward] - x[0, forward]) * settings.speed / old_speed
-        x[:, sol.state_names.index("trunk_x_dot")] *= settings.speed / old_speed
-    traj = Trajectory(x=x, u=sol.controls[1:], duration=sol.duration)
-    return resample(traj, settings.nodes)
+    """An earlier solution as an initial guess: the same strides at the settings' speed
+    (``problem.guess.at_speed``), resampled to the mesh."""
+    traj = Trajectory(x=sol.states, u=sol.controls[1:], duration=sol.duration)
+    return resample(at_speed(traj, sol.state_names, sol.advance, settings.speed, settings.duration_bounds), settings.nodes)
 
 
-def solve_gait(
-    model: Model,
-    costs: list[CostTerm],
-    settings: Settings,
-    guess: Trajectory,
-    duration_bounds: tuple[float, float] | None = None,
-    progress: TextIO | None = sys.stderr,
-    label: str = "",
-    guess_description: str = "",
-    kind: str = "predict",
-    ipopt: dict | None = None,
+@dataclass
+class GaitNLP:
+    """A gait problem transcribed on the settings' mesh, ready to be solved from any guess of
+    that mesh. Building is separate from solving so that callers (bench scripts, diagnostics)
+    can look at the NLP, and so that one build serves several guesses."""
+
+    model: Model
+    problem: GaitProblem
+    settings: Settings
+    transcription: Transcription
+
+    def solve(
+        self, guess: Trajectory, *, progress: TextIO | None = sys.stderr, label: str = "", guess_description: str = "",
+        kind: str = "predict", ipopt: dict | None = None,
+    ) -> Solution:
+        """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
+        result = solve(self.transcription, guess, ipopt={**self.settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
+        return to_solution(self.model, self.problem, self.settings, result, guess_description, kind)
+
+
+def build_gait(
+    model: Model, costs: list[CostTerm], settings: Settings, *, duration_bounds: tuple[float, float] | None = None,
     max_vertical_grf_bw: float | None = None,
-) -> Solution:
-    """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit;
+) -> GaitNLP:
+    """The gait problem of ``costs`` transcribed with the settings' scheme and mesh;
     ``max_vertical_grf_bw``: an optional limit on each foot's vertical GRF."""
     with deferred_interrupt():
         problem = GaitProblem(
@@ -70,9 +77,17 @@ def solve_gait(
         )
         check_interrupt()
         transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
-        check_interrupt()
-        result = solve(transcription, guess, ipopt={**settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
-    return to_solution(model, problem, settings, result, guess_description, kind)
+    return GaitNLP(model, problem, settings, transcription)
+
+
+def solve_gait(
+    model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, *,
+    duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None, **solve_options,
+) -> Solution:
+    """Build, then solve from ``guess``; ``solve_options`` as ``GaitNLP.solve``."""
+    with deferred_interrupt():
+        nlp = build_gait(model, costs, settings, duration_bounds=duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw)
+        return nlp.solve(guess, **solve_options)
 
 
 def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: SolveResult, guess_description: str, kind: str) -> Solution:
@@ -129,7 +144,7 @@ def track(
     with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
         guess = data_guess(model, s.nodes, s.speed, duration, w)
         check_interrupt()
-        return solve_gait(model, tracking_cost(w, s.tracking_effort_weight), s, guess, None, progress, "track ", description, kind="track")
+        return solve_gait(model, tracking_cost(w, s.tracking_effort_weight), s, guess, progress=progress, label="track ", guess_description=description, kind="track")
 
 
 def cache_dir() -> Path:

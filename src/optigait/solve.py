@@ -6,10 +6,12 @@ callers must look at ``converged`` before using the trajectory as an answer.
 
 from __future__ import annotations
 
+import hashlib
 import signal
 import sys
 import threading
 import time
+from collections import OrderedDict
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TextIO
@@ -207,19 +209,55 @@ class _Pass:
     obj_scaling_factor: float
 
 
-# the derivative functions IPOPT's interface generates (most of the build time); a restart of
-# the same NLP with other IPOPT options reuses them instead of differentiating again
+# the derivative functions IPOPT's interface generates (most of the build time)
 DERIVATIVES = {"grad_f": "nlp_grad_f", "jac_g": "nlp_jac_g", "hess_lag": "nlp_hess_l"}
+
+
+@dataclass
+class NLPFunctions:
+    """What IPOPT's CasADi interface builds for one NLP: the expanded (SX) objective and
+    constraints and their derivatives. Building them is most of a build's time; an NLP of the
+    same symbolic form (another guess, a restart, another cost of the same family whose
+    numbers enter as parameters) reuses them."""
+
+    oracle: ca.Function
+    derivatives: dict[str, ca.Function]
+
+
+# Reuse is keyed by the NLP's own serialised expression graph, which holds every number the
+# problem is built from (the model's parameters, the speed, the mesh), so two problems share
+# functions only when they are the same NLP; a few entries are enough for a study's worker
+# (tracking, and the unit- and volume-weighted effort families).
+BUILT_CACHE_SIZE = 4
+_built: OrderedDict[str, NLPFunctions] = OrderedDict()
+
+
+def nlp_digest(transcription: Transcription) -> str:
+    nlp = transcription.nlp
+    graph = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]]).serialize()
+    return hashlib.sha256(graph.encode() if isinstance(graph, str) else bytes(graph)).hexdigest()
+
+
+def _remember(digest: str, functions: NLPFunctions) -> None:
+    _built[digest] = functions
+    _built.move_to_end(digest)
+    while len(_built) > BUILT_CACHE_SIZE:
+        _built.popitem(last=False)
 
 
 def _ipopt_pass(
     transcription: Transcription, w0, opts: dict, progress, label: str, plain_interval_s: float,
-    warm: tuple | None = None, derivatives: dict | None = None,
-) -> tuple[_Pass, dict]:
+    warm: tuple | None = None, functions: NLPFunctions | None = None,
+) -> tuple[_Pass, NLPFunctions]:
     t0 = time.perf_counter()
     callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label, plain_interval_s)
-    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback}
-    solver = ca.nlpsol("gait", "ipopt", transcription.nlp, {**solver_opts, **(derivatives or {})})
+    # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
+    # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0
+    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback, "calc_lam_p": False}
+    if functions is None:
+        solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
+    else:
+        solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
     build = time.perf_counter() - t0
     check_interrupt()  # Ctrl-C while the NLP was built: stop before IPOPT starts
     args = {"x0": w0, "p": transcription.parameters, "lbx": transcription.lbx, "ubx": transcription.ubx, "lbg": transcription.lbg, "ubg": transcription.ubg}
@@ -232,7 +270,7 @@ def _ipopt_pass(
     check_interrupt()  # IPOPT stopped on Ctrl-C: the caller must not write a result
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
-    derivatives = derivatives or {key: solver.get_function(name) for key, name in DERIVATIVES.items()}
+    functions = functions or NLPFunctions(solver.oracle(), {key: solver.get_function(name) for key, name in DERIVATIVES.items()})
     return _Pass(
         w=np.asarray(sol["x"]).ravel(),
         lam_x=np.asarray(sol["lam_x"]).ravel(),
@@ -244,7 +282,7 @@ def _ipopt_pass(
         solve_time_s=solve_time,
         build_time_s=build,
         obj_scaling_factor=float(opts["obj_scaling_factor"]),
-    ), derivatives
+    ), functions
 
 
 def solve(
@@ -255,6 +293,7 @@ def solve(
     label: str = "",
     objective_rtol: float | None = OBJECTIVE_RTOL,
     plain_interval_s: float = PLAIN_LINE_INTERVAL_S,
+    reuse: bool = True,
 ) -> SolveResult:
     """Solve from ``guess``. ``progress=None`` keeps quiet; ``plain_interval_s``: seconds
     between progress lines where ``progress`` is not a terminal.
@@ -264,19 +303,26 @@ def solve(
     ``objective_rtol``, a converged solve is restarted from its own solution and multipliers
     with the objective re-scaled to 1 there, until one restart changes the objective by less
     than ``objective_rtol`` (relative); only then is the result converged. ``None`` accepts
-    IPOPT's first verdict.
+    IPOPT's first verdict. ``reuse``: take the NLP's functions from an earlier build of the
+    same NLP in this process (``NLPFunctions``) instead of building them again.
     """
     with deferred_interrupt():
-        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s)
+        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse)
 
 
-def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s) -> SolveResult:
+def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
     if "obj_scaling_factor" not in opts:
         opts["obj_scaling_factor"] = objective_scale(transcription, w0)
-    first, derivatives = _ipopt_pass(transcription, w0, opts, progress, label, plain_interval_s)
+    t0 = time.perf_counter()
+    digest = nlp_digest(transcription) if reuse else None
+    digest_time = time.perf_counter() - t0
+    first, functions = _ipopt_pass(transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None)
+    first.build_time_s += digest_time
+    if reuse:
+        _remember(digest, functions)
     passes = [first]
     change = float("nan")
     while objective_rtol is not None and passes[-1].success and len(passes) <= MAX_RESTARTS:
@@ -284,7 +330,7 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
         scale = 1.0 / abs(last.f) if np.isfinite(last.f) and abs(last.f) > 1e-300 else 1.0
         restart_opts = {**opts, **WARM_START, "obj_scaling_factor": scale}
         warm = (last.lam_x, last.lam_g)
-        again = _ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", plain_interval_s, warm, derivatives)
+        again = _ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", plain_interval_s, warm, functions)
         passes.append(again[0])
         change = abs(passes[-1].f - last.f) / max(abs(last.f), 1e-300)
         if passes[-1].success and change < objective_rtol:

@@ -78,13 +78,21 @@ class Effort(CostTerm):
             return np.ones(model.n_muscles)
         return np.array([m.volume_weight for m in model.params.muscles])
 
+    # The exponent enters as a parameter, not as a number in the expression: every cost of the
+    # family with the same weighting is then the same NLP, built (differentiated) once per
+    # process and solved with another p (solve.NLPFunctions).
+    n_parameters = 1
+
+    def parameters(self, tau: np.ndarray) -> np.ndarray:
+        return np.full((1, len(tau)), float(self.exponent))
+
     def stage(self, model: Model, x, u, p):
         a = x[model.slices()["a"]]
         w = self.muscle_weights(model)
-        if float(self.exponent).is_integer():
-            powered = a ** int(self.exponent)
+        if float(self.exponent).is_integer():  # pow with an integral exponent is defined for a < 0
+            powered = a ** p[0]
         else:  # a may sit a hair below 0 inside IPOPT's bound relaxation
-            powered = ca.fmax(a, 0.0) ** self.exponent
+            powered = ca.fmax(a, 0.0) ** p[0]
         return ca.dot(ca.DM(w), powered) / float(np.sum(w))
 
     def describe(self) -> dict:

@@ -63,3 +63,31 @@ def resample(traj: Trajectory, intervals: int) -> Trajectory:
     tu_new = (np.arange(intervals) + 0.5) / intervals
     u = np.column_stack([np.interp(tu_new, tu_old, traj.u[:, i]) for i in range(traj.u.shape[1])])
     return Trajectory(x=x, u=u, duration=traj.duration)
+
+
+def at_speed(traj: Trajectory, state_names: list[str], advance: float, speed: float, duration_bounds: tuple[float, float]) -> Trajectory:
+    """An earlier half cycle (covering ``advance`` metres) as a guess at another ``speed``:
+    the same strides walked in another time. Positions stay, the duration becomes
+    advance / speed and every velocity state is scaled by the inverse, so the feet do not
+    slide and the ground forces stay what they were. Only where that duration leaves
+    ``duration_bounds`` is the rest made up by stretching the forward position.
+
+    Stretching the forward position alone (the earlier guess) keeps the leg motion's timing at
+    a trunk speed it was not made for: at Winter's 1.325 m/s tracked and 1.1 m/s predicted the
+    stance foot slides, the first dynamics defects reach 19 (scaled), and IPOPT needed 378
+    iterations at 1.3 s each for J2 where this guess needs 188 at 0.06 s."""
+    old_speed = advance / traj.duration if traj.duration > 0 else 0.0
+    if old_speed <= 0:
+        return traj
+    lo, hi = duration_bounds
+    duration = min(max(advance / speed, lo), hi)
+    time_factor = traj.duration / duration  # velocities scale with it
+    x = np.array(traj.x, dtype=float)
+    for j, name in enumerate(state_names):
+        if name.endswith("_dot"):
+            x[:, j] *= time_factor
+    forward = state_names.index("trunk_x")
+    stretch = speed * duration / advance  # 1 unless the duration was clipped
+    x[:, forward] = x[0, forward] + (x[:, forward] - x[0, forward]) * stretch
+    x[:, state_names.index("trunk_x_dot")] *= stretch
+    return Trajectory(x=x, u=np.array(traj.u, dtype=float), duration=duration)
