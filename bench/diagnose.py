@@ -19,15 +19,12 @@ import numpy as np  # noqa: E402
 
 from optigait.analysis.metrics import gait_metrics  # noqa: E402
 from optigait.model import Model, load_parameters  # noqa: E402
-from optigait.pipeline import Settings, cached_tracking, guess_from_solution, solve_gait, track  # noqa: E402
+from optigait.pipeline import Settings, build_gait, cached_tracking, guess_from_solution, solve_gait, track  # noqa: E402
 from optigait.problem.costs import family_cost  # noqa: E402
-from optigait.problem.gait import GaitProblem  # noqa: E402
-from optigait.transcription import SCHEMES  # noqa: E402
 
 
 def _transcription(model, cost, settings):
-    problem = GaitProblem(model, [family_cost(cost)], speed=settings.speed, duration=settings.duration_bounds)
-    return SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
+    return build_gait(model, [family_cost(cost)], settings).transcription
 
 
 def kkt() -> None:

@@ -66,8 +66,11 @@ class _Progress(ca.Callback):
     On a terminal the progress is one live line rewritten in place; elsewhere (a log file, CI,
     a Dask worker) a carriage return does not rewind, so a plain line every few seconds."""
 
-    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO | None, label: str, plain_interval_s: float):
+    def __init__(self, n_x: int, n_g: int, lbg, ubg, stream: TextIO | None, label: str, plain_interval_s: float, rescale_below: float | None = None):
         ca.Callback.__init__(self)
+        self.rescale_below = rescale_below
+        self.f_start = None  # objective at this pass's first iterate
+        self.rescale_requested = False
         self.n_x, self.n_g = n_x, n_g
         self.lbg, self.ubg = np.asarray(lbg), np.asarray(ubg)
         self.stream, self.label = stream, label
@@ -104,14 +107,27 @@ class _Progress(ca.Callback):
     def eval(self, args):
         if _interrupt.is_set():
             return [1]  # non-zero: IPOPT stops with User_Requested_Stop
-        if self.stream is None:
+        if self.stream is None and self.rescale_below is None:
             return [0]
-        now = _now()
-        if self.t0 is None:
-            self.t0 = now
         g = np.asarray(args[ca.nlpsol_out().index("g")]).ravel()
         f = float(args[ca.nlpsol_out().index("f")])
         viol = float(np.max(np.concatenate([[0.0], self.lbg - g, g - self.ubg]))) if g.size else 0.0
+        if self.f_start is None:
+            self.f_start = f
+        # the objective has fallen far below where it was scaled to 1: stop, to be restarted
+        # re-scaled (see RESCALE_FALL); only at a nearly feasible point, which a warm start keeps
+        self.rescale_requested = (
+            self.rescale_below is not None and self.f_start > 0 and 0 < f < self.rescale_below * self.f_start and viol < RESCALE_MAX_INFEASIBILITY
+        )
+        if self.stream is not None:
+            self._write(f, viol)
+        self.iteration += 1
+        return [1 if self.rescale_requested else 0]
+
+    def _write(self, f: float, viol: float) -> None:
+        now = _now()
+        if self.t0 is None:
+            self.t0 = now
         text = f"{self.label}iteration {self.iteration:4d}  objective {f: .6e}  infeasibility {viol:.2e}  {now - self.t0:6.1f} s"
         if self.live:
             self.stream.write(f"\r{text} ")
@@ -121,8 +137,6 @@ class _Progress(ca.Callback):
         else:
             self.unwritten = text
         self.stream.flush()
-        self.iteration += 1
-        return [0]
 
     def finish(self) -> None:
         """End the live line; in a log, write the last iteration if it was not written."""
@@ -182,6 +196,15 @@ def check_interrupt() -> None:
 
 OBJECTIVE_RTOL = 1e-3  # an objective is converged when a re-scaled restart changes it less than this
 MAX_RESTARTS = 4
+# IPOPT's tolerances and Hessian regularisation are absolute, made for an objective of order 1.
+# Scaled to 1 at the guess, an Eq. 9 cost with p = 10 ends near 2e-5: the regularisation then
+# outweighs the objective's curvature and IPOPT crawls (J4 from the tracking guess: 888
+# iterations; 173 with the objective scaled to 1 at the optimum). So a pass stops once its
+# objective has fallen RESCALE_FALL-fold, at a point at most RESCALE_MAX_INFEASIBILITY from
+# feasible, and goes on warm-started with the objective re-scaled to 1 there.
+RESCALE_FALL = 1e-2
+RESCALE_MAX_INFEASIBILITY = 1e-3
+MAX_RESCALES = 10
 # a restart starts from a converged point: keep it (and its multipliers) instead of pushing
 # it into the interior, and start the barrier small
 WARM_START = {
@@ -207,6 +230,7 @@ class _Pass:
     solve_time_s: float
     build_time_s: float
     obj_scaling_factor: float
+    rescaled: bool = False  # stopped to go on re-scaled (RESCALE_FALL), not IPOPT's verdict
 
 
 # the derivative functions IPOPT's interface generates (most of the build time)
@@ -247,10 +271,12 @@ def _remember(digest: str, functions: NLPFunctions) -> None:
 
 def _ipopt_pass(
     transcription: Transcription, w0, opts: dict, progress, label: str, plain_interval_s: float,
-    warm: tuple | None = None, functions: NLPFunctions | None = None,
+    warm: tuple | None = None, functions: NLPFunctions | None = None, rescale_below: float | None = None,
 ) -> tuple[_Pass, NLPFunctions]:
     t0 = time.perf_counter()
-    callback = _Progress(transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label, plain_interval_s)
+    callback = _Progress(
+        transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label, plain_interval_s, rescale_below
+    )
     # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
     # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback, "calc_lam_p": False}
@@ -282,7 +308,16 @@ def _ipopt_pass(
         solve_time_s=solve_time,
         build_time_s=build,
         obj_scaling_factor=float(opts["obj_scaling_factor"]),
+        rescaled=callback.rescale_requested and status == "User_Requested_Stop",
     ), functions
+
+
+def _warm_pass(transcription, last: _Pass, opts, progress, label, plain_interval_s, functions, rescale_below=None) -> _Pass:
+    """From the last pass's point and multipliers, with the objective scaled to 1 there."""
+    scale = 1.0 / abs(last.f) if np.isfinite(last.f) and abs(last.f) > 1e-300 else 1.0
+    restart_opts = {**opts, **WARM_START, "obj_scaling_factor": scale}
+    warm = (last.lam_x, last.lam_g)
+    return _ipopt_pass(transcription, last.w, restart_opts, progress, label, plain_interval_s, warm, functions, rescale_below)[0]
 
 
 def solve(
@@ -294,6 +329,7 @@ def solve(
     objective_rtol: float | None = OBJECTIVE_RTOL,
     plain_interval_s: float = PLAIN_LINE_INTERVAL_S,
     reuse: bool = True,
+    rescale: bool = True,
 ) -> SolveResult:
     """Solve from ``guess``. ``progress=None`` keeps quiet; ``plain_interval_s``: seconds
     between progress lines where ``progress`` is not a terminal.
@@ -304,13 +340,14 @@ def solve(
     with the objective re-scaled to 1 there, until one restart changes the objective by less
     than ``objective_rtol`` (relative); only then is the result converged. ``None`` accepts
     IPOPT's first verdict. ``reuse``: take the NLP's functions from an earlier build of the
-    same NLP in this process (``NLPFunctions``) instead of building them again.
+    same NLP in this process (``NLPFunctions``) instead of building them again. ``rescale``:
+    stop and go on with the objective re-scaled to 1 whenever it has fallen RESCALE_FALL-fold.
     """
     with deferred_interrupt():
-        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse)
+        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale)
 
 
-def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse) -> SolveResult:
+def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
@@ -319,30 +356,34 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
     t0 = time.perf_counter()
     digest = nlp_digest(transcription) if reuse else None
     digest_time = time.perf_counter() - t0
-    first, functions = _ipopt_pass(transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None)
+    first, functions = _ipopt_pass(
+        transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None, rescale_below=RESCALE_FALL if rescale else None,
+    )
     first.build_time_s += digest_time
     if reuse:
         _remember(digest, functions)
     passes = [first]
+    while passes[-1].rescaled and len(passes) <= MAX_RESCALES:
+        passes.append(_warm_pass(transcription, passes[-1], opts, progress, f"{label}re-scaled {len(passes)} ", plain_interval_s, functions, RESCALE_FALL))
     change = float("nan")
-    while objective_rtol is not None and passes[-1].success and len(passes) <= MAX_RESTARTS:
+    confirmed_from = len(passes)
+    while objective_rtol is not None and passes[-1].success and len(passes) - confirmed_from < MAX_RESTARTS:
         last = passes[-1]
-        scale = 1.0 / abs(last.f) if np.isfinite(last.f) and abs(last.f) > 1e-300 else 1.0
-        restart_opts = {**opts, **WARM_START, "obj_scaling_factor": scale}
-        warm = (last.lam_x, last.lam_g)
-        again = _ipopt_pass(transcription, last.w, restart_opts, progress, f"{label}restart {len(passes)} ", plain_interval_s, warm, functions)
-        passes.append(again[0])
+        passes.append(_warm_pass(transcription, last, opts, progress, f"{label}restart {len(passes) - confirmed_from + 1} ", plain_interval_s, functions))
         change = abs(passes[-1].f - last.f) / max(abs(last.f), 1e-300)
         if passes[-1].success and change < objective_rtol:
             break
     final = passes[-1]
-    objective_converged = objective_rtol is None or (len(passes) > 1 and final.success and change < objective_rtol)
+    objective_converged = objective_rtol is None or (len(passes) > confirmed_from and final.success and change < objective_rtol)
     convergence = {
         "rule": None if objective_rtol is None else f"restart re-scaled to 1 at the last iterate until the objective changes < {objective_rtol:g} (relative)",
         "objective_converged": bool(objective_converged),
         "relative_change": change,
         "passes": [
-            {"status": p.status, "objective": p.f, "iterations": p.iterations, "solve_time_s": p.solve_time_s, "obj_scaling_factor": p.obj_scaling_factor}
+            {
+                "status": "stopped to re-scale the objective" if p.rescaled else p.status, "objective": p.f, "iterations": p.iterations,
+                "solve_time_s": p.solve_time_s, "obj_scaling_factor": p.obj_scaling_factor,
+            }
             for p in passes
         ],
     }

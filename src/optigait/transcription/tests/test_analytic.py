@@ -81,13 +81,28 @@ def test_a_converged_solve_is_restarted_rescaled_until_the_objective_settles():
         assert after["obj_scaling_factor"] == pytest.approx(1.0 / before["objective"], rel=1e-12)
     assert abs(passes[-1]["objective"] - passes[-2]["objective"]) < 1e-3 * passes[-2]["objective"]
     assert res.iterations == sum(p["iterations"] for p in passes)
-    first = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=None)
+    first = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=None, rescale=False)
     assert len(first.convergence["passes"]) == 1 and first.converged
-    assert first.objective == pytest.approx(passes[0]["objective"], rel=1e-12)  # the first pass is today's solve
+    assert passes[-1]["objective"] <= first.objective * (1 + 1e-3)  # confirmed, never worse than IPOPT's first verdict
+
+
+def test_a_pass_whose_objective_falls_far_is_continued_rescaled_to_the_same_optimum():
+    tr, guess = _quartic()
+    res = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None)
+    passes = res.convergence["passes"]
+    stops = [p for p in passes if p["status"] == "stopped to re-scale the objective"]
+    assert stops and passes[0] is stops[0] and res.converged  # from u = 100 the objective falls 1e6-fold
+    for before, after in zip(passes, passes[1:]):
+        assert after["obj_scaling_factor"] == pytest.approx(1.0 / before["objective"], rel=1e-12)
+        if before in stops:
+            assert after["objective"] < before["objective"]
+    plain = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, rescale=False)
+    assert all(p["status"] != "stopped to re-scale the objective" for p in plain.convergence["passes"])
+    assert res.objective == pytest.approx(plain.objective, rel=1e-3)
 
 
 def test_an_objective_that_never_settles_is_not_converged():
     tr, guess = _quartic()
-    res = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=0.0)  # no change is < 0
+    res = solve(tr, guess, ipopt={"tol": 1e-6}, progress=None, objective_rtol=0.0, rescale=False)  # no change is < 0
     assert not res.converged and not res.convergence["objective_converged"]
     assert "objective not converged" in res.status and len(res.convergence["passes"]) == 5
