@@ -134,6 +134,23 @@ class Contact:
 
 
 @dataclass(frozen=True)
+class Metabolics:
+    """Subject numbers of the Umberger (2003, 2010) muscle energy model (model/metabolics.py);
+    the equations' own constants live there."""
+
+    aerobic_factor: float  # S: 1.5 aerobic, 1.0 anaerobic
+    specific_tension: float  # Pa: Fmax / PCSA
+    density: float  # kg/m^3 of muscle
+    st_vmax_ratio: float  # v_max of fast-twitch over slow-twitch fibres
+    min_heat_rate: float  # W/kg: floor of each muscle's heat rate
+    fast_twitch: dict[str, float]  # fraction of fast-twitch fibres, by muscle group (both legs)
+
+    def muscle_mass(self, m: Muscle) -> float:
+        """kg: density * volume, volume = PCSA * Lceopt = Fmax * Lceopt / specific tension."""
+        return self.density * m.volume_weight / self.specific_tension
+
+
+@dataclass(frozen=True)
 class Parameters:
     name: str
     gravity: float
@@ -142,6 +159,7 @@ class Parameters:
     muscle_model: MuscleModel
     muscles: tuple[Muscle, ...]  # 16: right leg then left, groups in MUSCLE_GROUPS order
     contact: Contact
+    metabolics: Metabolics
     source: str = field(default="", compare=False)
 
     @property
@@ -189,8 +207,14 @@ class Parameters:
         return d
 
     def digest(self) -> str:
-        """A short hash of every number, for checking that a result belongs to this model."""
-        text = json.dumps(self.to_dict(), sort_keys=True)
+        """A short hash of every number of the dynamics, for checking that a trajectory belongs
+        to this model. The metabolic numbers are left out: they change no trajectory's
+        dynamics, only the metabolic cost and the cost of transport computed from it, and
+        solution.json records them beside the digest (to_dict). Leaving them out keeps the
+        digest of results, tracking caches and studies made before they existed."""
+        d = self.to_dict()
+        d.pop("metabolics")
+        text = json.dumps(d, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -236,6 +260,13 @@ _MUSCLE_DIMS = {
     "d_hip": "length",
     "d_knee": "length",
     "d_ankle": "length",
+}
+_METABOLIC_DIMS = {
+    "aerobic_factor": "dimensionless",
+    "specific_tension": "pressure",
+    "density": "density",
+    "st_vmax_ratio": "dimensionless",
+    "min_heat_rate": "specific power",
 }
 _CONTACT_DIMS = {
     "stiffness": "cubic stiffness",
@@ -340,10 +371,25 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
         muscle_model=mm,
         muscles=muscles,
         contact=contact,
+        metabolics=_metabolics(_table(doc, "metabolics", origin)),
         source=origin,
     )
     validate(params)
     return params
+
+
+def _metabolics(tab: dict) -> Metabolics:
+    values = _flat_table(tab, _METABOLIC_DIMS, "metabolics", extra=("fast_twitch",))
+    ft = tab.get("fast_twitch")
+    if not isinstance(ft, dict):
+        raise ParameterError("field 'metabolics.fast_twitch': missing (a table of the fast-twitch fraction of each muscle group)")
+    _no_unknown(ft, MUSCLE_GROUPS, "metabolics.fast_twitch", "muscle")
+    fractions = {}
+    for g in MUSCLE_GROUPS:
+        if g not in ft:
+            raise ParameterError(f"field 'metabolics.fast_twitch.{g}': missing")
+        fractions[g] = _number(ft[g], f"metabolics.fast_twitch.{g}")
+    return Metabolics(fast_twitch=fractions, **values)
 
 
 def _records(doc: dict, key: str, names: tuple[str, ...], dims: dict[str, str], what: str, origin: str) -> dict[str, dict]:
@@ -404,6 +450,7 @@ def validate(p: Parameters) -> None:
             value = getattr(m, key)
             if not value > 0.0:
                 raise ParameterError(f"field '{where}.{key}' ({m.name}): must be > 0, got {value!r}")
+    _validate_metabolics(p.metabolics)
     c = p.contact
     for key in ("stiffness", "friction_velocity", "penetration_smoothing"):
         _positive(getattr(c, key), f"contact.{key}")
@@ -411,6 +458,15 @@ def validate(p: Parameters) -> None:
         _nonnegative(getattr(c, key), f"contact.{key}")
     if not c.toe_x > c.heel_x:
         raise ParameterError("field 'contact.toe_x': must be ahead of heel_x")
+
+
+def _validate_metabolics(e: Metabolics) -> None:
+    for key in ("aerobic_factor", "specific_tension", "density", "st_vmax_ratio"):
+        _positive(getattr(e, key), f"metabolics.{key}")
+    _nonnegative(e.min_heat_rate, "metabolics.min_heat_rate")
+    for g, f in e.fast_twitch.items():
+        if not 0.0 <= f <= 1.0:
+            raise ParameterError(f"field 'metabolics.fast_twitch.{g}': must be a fraction in [0, 1], got {f!r}")
 
 
 def load_parameters(path: str | Path | None = None) -> Parameters:

@@ -33,6 +33,11 @@ _UNITS: dict[str, tuple[str, float]] = {
     "N*m/rad": ("rotational stiffness", 1.0),
     "N*m/deg": ("rotational stiffness", 180.0 / math.pi),
     "N*m*s/rad": ("rotational damping", 1.0),
+    "Pa": ("pressure", 1.0),
+    "kPa": ("pressure", 1e3),
+    "MPa": ("pressure", 1e6),
+    "kg/m^3": ("density", 1.0),
+    "W/kg": ("specific power", 1.0),
 }
 
 

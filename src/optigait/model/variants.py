@@ -32,6 +32,7 @@ from typing import Any
 from .parameters import (
     _CONTACT_DIMS,
     _JOINT_DIMS,
+    _METABOLIC_DIMS,
     _MUSCLE_DIMS,
     _MUSCLE_MODEL_DIMS,
     _SEGMENT_DIMS,
@@ -88,8 +89,12 @@ def _dims(path: str) -> tuple[str, str]:
         "joints": (_JOINT_DIMS, ("hip", "knee", "ankle")),
         "muscles": (_MUSCLE_DIMS, MUSCLE_GROUPS + tuple(f"{g}_{s}" for g in MUSCLE_GROUPS for s in SIDES)),
     }
-    flat = {"muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"}}
+    flat = {"muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"}, "metabolics": _METABOLIC_DIMS}
     head = parts[0]
+    if parts[:2] == ["metabolics", "fast_twitch"] and len(parts) == 3:
+        if parts[2] not in MUSCLE_GROUPS:
+            raise ParameterError(f"--set {path}: unknown muscle group {parts[2]!r} (allowed: {', '.join(MUSCLE_GROUPS)})")
+        return "dimensionless", head
     if head in tables and len(parts) == 3:
         dims, records = tables[head]
         if parts[1] not in records:
@@ -101,7 +106,7 @@ def _dims(path: str) -> tuple[str, str]:
         if parts[1] not in flat[head]:
             raise ParameterError(f"--set {path}: unknown field {parts[1]!r} (allowed: {', '.join(flat[head])})")
         return flat[head][parts[1]], head
-    allowed = "segments.<segment>.<field>, joints.<joint>.<field>, muscles.<muscle>[_r|_l].<field>, muscle_model.<field>, contact.<field>, environment.gravity"
+    allowed = "segments.<segment>.<field>, joints.<joint>.<field>, muscles.<muscle>[_r|_l].<field>, muscle_model.<field>, contact.<field>, environment.gravity, metabolics.<field>, metabolics.fast_twitch.<group>"
     raise ParameterError(f"--set {path}: unknown parameter (allowed: {allowed})")
 
 
@@ -151,7 +156,11 @@ def apply_override(params: Parameters, o: Override) -> Parameters:
     head = parts[0]
     if head == "environment":
         return dataclasses.replace(params, gravity=o.new_value(params.gravity))
-    if head in ("muscle_model", "contact"):
+    if head == "metabolics" and len(parts) == 3:
+        record = params.metabolics
+        fractions = {**record.fast_twitch, parts[2]: o.new_value(record.fast_twitch[parts[2]])}
+        return dataclasses.replace(params, metabolics=dataclasses.replace(record, fast_twitch=fractions))
+    if head in ("muscle_model", "contact", "metabolics"):
         record = getattr(params, head)
         key = parts[1]
         new = o.new_value(getattr(record, key))
