@@ -21,6 +21,7 @@ import casadi as ca
 import numpy as np
 
 from . import contact as contact_law
+from . import metabolics
 from . import muscles as mus
 from .parameters import Parameters, load_parameters
 from .passive import passive_moment
@@ -247,6 +248,17 @@ class Model:
             kin_out[f"toe_{side}"] = leg.foot_point((p.contact.toe_x, p.contact.sole_y))
             kin_out[f"contact_points_{side}"] = points[side]
         return ca.Function("kinematics", [q], list(kin_out.values()), ["q"], list(kin_out))
+
+    @cached_property
+    def metabolic_rate(self) -> ca.Function:
+        """``(x, xdot, u) -> total [W], muscles [W]``: net muscle metabolic power (Umberger
+        2003/2010, smooth for IPOPT; model/metabolics.py). Built on first use."""
+        return metabolics.metabolic_function(self, smooth=True)
+
+    @cached_property
+    def metabolic_rate_exact(self) -> ca.Function:
+        """The same equations with their branches, for checking and for reported measures."""
+        return metabolics.metabolic_function(self, smooth=False)
 
     # ----------------------------------------------------------------- helpers
     def mirror_state(self, x) -> np.ndarray:
