@@ -98,10 +98,14 @@ def _settings(args: argparse.Namespace):
 
 
 def _costs(args: argparse.Namespace):
-    from .problem.costs import CostError, custom_cost, family_cost
+    from .problem.costs import METABOLIC, CostError, Metabolic, custom_cost, named_cost
 
+    if args.cost == METABOLIC:
+        if args.p is not None or args.weighting is not None:
+            raise UsageError(f"--{'p' if args.p is not None else 'weighting'}: only for Eq. 9 costs (J1..J8), not --cost {METABOLIC}")
+        return [Metabolic()]
     try:
-        family = family_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
+        family = named_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
         if args.p is not None or args.weighting is not None:
             p = args.p if args.p is not None else family.exponent
             return [custom_cost(p, args.weighting or family.weighting)]
@@ -415,7 +419,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_track)
 
     p = sub.add_parser("predict", help="predict gait from an optimality principle")
-    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8 (default %(default)s)")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
     p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
     p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
     p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")

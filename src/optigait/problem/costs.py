@@ -51,6 +51,13 @@ class CostTerm(ABC):
     def stage(self, model: Model, x, u, p):
         """Unweighted stage expression L(x, u, p) (scalar)."""
 
+    uses_rates = False  # True: the term needs xdot (stage_with_rates), e.g. CE velocities
+
+    def stage_with_rates(self, model: Model, x, xdot, u, p):
+        """The stage expression where xdot is known too (the transcription's difference
+        quotient); a term that needs no rates is its ``stage``."""
+        return self.stage(model, x, u, p)
+
     def parameters(self, tau: np.ndarray) -> np.ndarray:
         return np.zeros((0, len(tau)))
 
@@ -165,3 +172,39 @@ def tracking_cost(data: GaitData | None = None, effort_weight: float = TRACKING_
     effort term."""
     term = Tracking() if data is None else Tracking(data=data)
     return [term, Effort(exponent=2.0, weighting="unit", weight=effort_weight, name="effort")]
+
+
+METABOLIC = "metabolic"
+
+
+@dataclass
+class Metabolic(CostTerm):
+    """Net muscle metabolic power per kg body mass [W/kg]: Umberger et al. (2003) with
+    Umberger (2010), smooth (model/metabolics.py), summed over the muscles. Time-averaged like
+    every term, so the objective is the mean net power, about 3 W/kg for walking at 1.1-1.3 m/s:
+    O(1) without a scale. It needs the CE velocity, the lce part of xdot (uses_rates)."""
+
+    weight: float = 1.0
+    name: str = METABOLIC
+    uses_rates = True
+
+    def stage_with_rates(self, model: Model, x, xdot, u, p):
+        return model.metabolic_rate(x, xdot, u)[0] / model.params.body_mass
+
+    def stage(self, model: Model, x, u, p):
+        # without xdot: the rates of the explicit dynamics at (x, u), the same where the
+        # dynamics hold; problems pass xdot (stage_with_rates) instead
+        return self.stage_with_rates(model, x, model.explicit(x, u), u, p)
+
+    def describe(self) -> dict:
+        return {"name": self.name, "weight": self.weight, "type": "metabolic", "model": "Umberger 2003/2010 (smooth)", "unit": "W/kg"}
+
+
+def named_cost(name: str) -> CostTerm:
+    """A predictive cost by name: J1..J8 of the paper, or ``metabolic``."""
+    if name == METABOLIC:
+        return Metabolic()
+    try:
+        return family_cost(name)
+    except CostError:
+        raise CostError(f"cost: unknown cost {name!r} (allowed: {', '.join(COST_FAMILY)}, {METABOLIC})") from None

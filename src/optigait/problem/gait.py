@@ -2,7 +2,7 @@
 
 Over half a gait cycle of free duration T:
 
-    minimise   sum_terms  weight * (1/T) * integral L_term(x, u) dt
+    minimise   sum_terms  weight * (1/T) * integral L_term(x, xdot, u) dt
     subject to implicit model dynamics f(x, xdot, u) = 0,
                x(T) = mirror(x(0)) + [speed*T, 0, ..., 0]   (symmetry, periodicity, speed)
                trunk_x(0) = 0                               (the ground has no origin)
@@ -51,11 +51,8 @@ class GaitProblem:
         x = ca.SX.sym("x", m.nx)
         xd = ca.SX.sym("xdot", m.nx)
         u = ca.SX.sym("u", m.nu)
-        n_par = [t.n_parameters for t in self.costs]
-        p = ca.SX.sym("p", sum(n_par))
-        offsets = np.concatenate([[0], np.cumsum(n_par)]).astype(int)
-        terms = [t.weight * t.stage(m, x, u, p[offsets[i] : offsets[i + 1]]) for i, t in enumerate(self.costs)]
-        stage = ca.Function("stage_cost", [x, u, p], [ca.vertcat(*terms)])
+        p = ca.SX.sym("p", sum(t.n_parameters for t in self.costs))
+        stage = self._stage_cost(x, xd, u, p)
         dynamics = ca.Function("dynamics", [x, xd, u], [m.implicit(x, xd, u)])
 
         x0 = ca.SX.sym("x0", m.nx)
@@ -104,6 +101,18 @@ class GaitProblem:
             path_lb=path_lb,
             path_ub=path_ub,
         )
+
+    def _stage_cost(self, x, xd, u, p) -> ca.Function:
+        """All terms as one Function of (x, u, p), or of (x, xdot, u, p) when a term needs
+        rates (transcription.OCP.stage_cost)."""
+        m = self.model
+        offsets = np.concatenate([[0], np.cumsum([t.n_parameters for t in self.costs])]).astype(int)
+        pieces = [p[offsets[i] : offsets[i + 1]] for i in range(len(self.costs))]
+        if any(t.uses_rates for t in self.costs):
+            terms = [t.weight * t.stage_with_rates(m, x, xd, u, pi) for t, pi in zip(self.costs, pieces)]
+            return ca.Function("stage_cost", [x, xd, u, p], [ca.vertcat(*terms)])
+        terms = [t.weight * t.stage(m, x, u, pi) for t, pi in zip(self.costs, pieces)]
+        return ca.Function("stage_cost", [x, u, p], [ca.vertcat(*terms)])
 
     def describe(self) -> dict:
         return {

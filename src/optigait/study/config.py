@@ -7,7 +7,7 @@
     max_iterations = 3000
     tracking_effort_weight = 30.0
     first = "J2"           # solved from the tracking solution first
-    costs = ["J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8"]
+    costs = ["J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8"]   # also "metabolic" and [[custom]] names
     guesses = ["tracking", "J2"]   # every other cost starts from each of these
 
     [[custom]]             # optional extra costs of the family, Eq. 9
@@ -31,7 +31,7 @@ from pathlib import Path
 
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
-from ..problem.costs import COST_FAMILY, CostError, Effort, custom_cost, family_cost
+from ..problem.costs import COST_FAMILY, METABOLIC, CostError, Effort, custom_cost, named_cost
 from ..settings import FIELDS, Settings, SettingsError
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
@@ -63,11 +63,11 @@ class StudyConfig:
     variants: tuple[Variant, ...] = field(default_factory=tuple)  # besides the baseline
 
     def __post_init__(self):
-        known = set(COST_FAMILY) | {c.name for c in self.custom}
+        known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom}
         names = [c.name for c in self.custom]
         for c in self.custom:
-            if c.name in COST_FAMILY or c.name == "tracking":
-                raise StudyConfigError(f"custom.name: {c.name!r} is taken (J1..J8 and 'tracking' are reserved)")
+            if c.name in COST_FAMILY or c.name in ("tracking", METABOLIC):
+                raise StudyConfigError(f"custom.name: {c.name!r} is taken (J1..J8, '{METABOLIC}' and 'tracking' are reserved)")
             if names.count(c.name) > 1:
                 raise StudyConfigError(f"custom.name: {c.name!r} is given {names.count(c.name)} times (each custom cost needs its own name)")
             try:
@@ -120,7 +120,7 @@ class StudyConfig:
         for c in self.custom:
             if c.name == name:
                 return c.cost()
-        return family_cost(name)
+        return named_cost(name)
 
     def to_dict(self) -> dict:
         """The study file's keys and values (also the digest's and study.json's record)."""

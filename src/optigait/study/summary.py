@@ -45,7 +45,7 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             meta = {"status": "missing (not run)", "converged": False}
         if task.cost:
             cost = config.cost(task.cost)
-            p, weighting = cost.exponent, cost.weighting
+            p, weighting = getattr(cost, "exponent", None), getattr(cost, "weighting", None)  # None: not Eq. 9
         else:
             p, weighting = None, None
         m = _metrics(model, folder, task.id, meta)
@@ -123,11 +123,11 @@ def table1() -> list[dict]:
 
 
 def table2(rows: list[dict]) -> tuple[list[dict], float | None]:
-    """Stance knee flexion vs peak Vasti activation of the kept solution of every predictive
-    cost, and their Pearson correlation coefficient."""
+    """Stance knee flexion vs peak Vasti activation of the kept solution of every Eq. 9 cost
+    (the paper's family and custom ones), and their Pearson correlation coefficient."""
     out = []
     for cost, r in kept(rows).items():
-        if cost == "tracking":
+        if cost == "tracking" or r["p"] is None:
             continue
         knee, vasti = r["peak_stance_knee_flexion_deg"], r["peak_vasti_activation"]
         if knee is None or vasti is None:

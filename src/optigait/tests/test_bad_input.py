@@ -45,6 +45,8 @@ def refused(capsys, *argv) -> str:
         (["--cost", "J9"], "--cost"),
         (["--cost", "J9", "--p", "2"], "--cost"),
         (["--cost", "J9", "--weighting", "volume"], "--cost"),
+        (["--cost", "metabolic", "--p", "2"], "--p"),
+        (["--cost", "metabolic", "--weighting", "unit"], "--weighting"),
         (["--p", "0"], "--p"),
         (["--p", "-2", "--weighting", "unit"], "--p"),
         (["--weighting", "mass", "--p", "2"], "--weighting"),

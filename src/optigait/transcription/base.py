@@ -25,11 +25,15 @@ import numpy as np
 class OCP:
     """An optimal control problem of the form
 
-        min_{x(.), u(.), T}  sum_i  (1/T) * integral_0^T  L_i(x, u, p(t/T)) dt
+        min_{x(.), u(.), T}  sum_i  (1/T) * integral_0^T  L_i(x, xdot, u, p(t/T)) dt
         s.t.  dynamics(x, xdot, u) = 0,   boundary(x(0), x(T), T) in [b_lb, b_ub],
               x_lb <= x <= x_ub,  u_lb <= u <= u_ub,  T_lb <= T <= T_ub.
 
-    ``stage_cost`` returns the vector of terms L_i; ``cost_names`` names them.
+    ``stage_cost`` returns the vector of terms L_i; ``cost_names`` names them. It is a function
+    of (x, u, p), or of (x, xdot, u, p) when a term needs rates that are not states (the CE
+    velocity of a metabolic cost); xdot is then the scheme's difference quotient, as the
+    dynamics residual sees it. Problems without such a term keep three inputs: the extra
+    input, unused, would still reorder the sums in CasADi's Hessian by an ulp.
     ``stage_parameters(tau)`` gives the numeric parameters p at normalized times tau (for
     reference data in tracking costs); a problem without any returns an empty (0, n) array.
     ``x_first_lb``/``x_first_ub`` optionally tighten the bounds at the first node;
@@ -39,7 +43,7 @@ class OCP:
     nx: int
     nu: int
     dynamics: ca.Function  # (x, xdot, u) -> residual (nx)
-    stage_cost: ca.Function  # (x, u, p) -> terms (n_terms)
+    stage_cost: ca.Function  # (x, u, p) or (x, xdot, u, p) -> terms (n_terms)
     cost_names: tuple[str, ...]
     boundary: ca.Function  # (x_first, x_last, T) -> g
     boundary_lb: np.ndarray
@@ -131,7 +135,8 @@ class Transcription(ABC):
         self._tau = self.evaluation_times()
         p = np.asarray(o.stage_parameters(self._tau), dtype=float)
         self._params = ca.MX.sym("p", p.shape[0], n)
-        terms = o.stage_cost.map(n)(xe, us, self._params)  # (n_terms, n)
+        stage_inputs = (xe, xdot, us, self._params) if o.stage_cost.n_in() == 4 else (xe, us, self._params)
+        terms = o.stage_cost.map(n)(*stage_inputs)  # (n_terms, n)
         cost_terms = ca.sum2(terms) / n
         g_boundary = o.boundary(x[:, 0], x[:, -1], duration)
         self._n_defects = n * o.nx
