@@ -35,6 +35,7 @@ class GaitMetrics:
     half_cycle_duration_s: float
     speed_m_s: float
     stride_length_m: float
+    cost_of_transport_j_per_kg_m: float  # net muscle metabolic energy / (body mass * distance), cost_of_transport()
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -97,7 +98,23 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
         half_cycle_duration_s=duration,
         speed_m_s=advance / duration,
         stride_length_m=2.0 * advance,
+        cost_of_transport_j_per_kg_m=cost_of_transport(model, sol),
     )
+
+
+def cost_of_transport(model: Model, sol: Solution) -> float:
+    """Net metabolic cost of transport [J/(kg m)] of the half cycle: the muscles' net energy
+    (Umberger 2003/2010, the exact equations, no basal rate) over body mass * distance.
+
+    The rates are those the transcription saw: xdot by backward differences between nodes,
+    (x_k - x_(k-1))/h, at the scheme's evaluation point (node k for euler, the interval's
+    midpoint for midpoint) with the interval's control (row k), so the energy is h * sum."""
+    x, u = sol.states, sol.controls[1:]
+    h = sol.duration / sol.intervals
+    xdot = np.diff(x, axis=0) / h
+    xe = 0.5 * (x[1:] + x[:-1]) if sol.meta.get("scheme") == "midpoint" else x[1:]
+    power = np.asarray(model.metabolic_rate_exact.map(sol.intervals)(xe.T, xdot.T, u.T)[0]).ravel()
+    return float(h * np.sum(power) / (model.params.body_mass * sol.advance))
 
 
 def metrics_or_error(model: Model, sol: Solution) -> dict:

@@ -28,6 +28,7 @@ SOLVE_COLUMNS = {
     "peak_tibialis_ant_activation_at_contact": "peak tibialis anterior activation around contact (0–1)",
     "trunk_lean_mean_deg": "mean trunk lean (deg, + forward)",
     "stance_fraction": "stance (fraction of the cycle)",
+    "cost_of_transport_j_per_kg_m": "net metabolic cost of transport (J/(kg m))",
 }
 VARIANT_COLUMNS = {
     "variant": "variant",

@@ -20,7 +20,7 @@ from .tasks import plan, task_folder
 MEASURES = (
     "peak_stance_knee_flexion_deg", "peak_vasti_activation", "impact_peak_grf_bw", "impact_peak_time_ms",
     "foot_angle_at_contact_deg", "contact_pattern", "contact_to_foot_flat_ms", "peak_tibialis_ant_activation_at_contact",
-    "trunk_lean_mean_deg", "trunk_lean_range_deg", "stance_fraction",
+    "trunk_lean_mean_deg", "trunk_lean_range_deg", "stance_fraction", "cost_of_transport_j_per_kg_m",
 )
 COLUMNS = (
     "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "first_pass_objective", "objective_relative_change",
