@@ -2,9 +2,10 @@
 
 Why this model: it is the usual one in predictive gait simulation, it depends only on
 quantities the implicit formulation has as variables (excitation u, activation a, CE length
-lce and CE velocity v = d lce/dt), and it is the model the paper's lab used with gait2d
-(csu-hmc/optim2d getErate.m). Bhargava et al. (2004) would need the same variables but adds a
-recruitment model and a separate maintenance term; the two give similar walking costs.
+lce and CE velocity v = d lce/dt), and it is the model van den Bogert's group later used with
+gait2d (csu-hmc/optim2d getErate.m, Koelewijn 2015, in its 2003 form). Bhargava et al. (2004)
+needs the same variables but adds a fibre recruitment model and separate activation and
+maintenance terms with more parameters, for which this model has no sources.
 
 Per muscle, in W per kg of muscle (v and lce in Lceopt/s and Lceopt, positive v lengthening):
 
@@ -36,7 +37,8 @@ reported cost of transport) and ``smooth`` (twice differentiable, for IPOPT), wh
     min(., 100), max(., h_min): smooth_min/max, width EPS_HEAT
     smooth_max(x, y, e) = (x + y + sqrt((x - y)^2 + e^2))/2
 
-Away from the switching points the two agree to ~1e-4 relative (test_metabolics.py); at them
+The muscle model's F_FV is only C1 at v = 0, but it enters as v F_FV(v), which is C2 there.
+Away from the switching points the two agree to 1e-4 relative (2e-5 seen; test_metabolics.py); at them
 the smooth version is off by at most about EPS_HEAT/2 = 0.05 W/kg in the heat floor and cap,
 and by EPS_EXCITATION/4 in A.
 """
