@@ -55,6 +55,12 @@ class Model:
         self._build()
 
     # ----------------------------------------------------------------- names and layout
+    @cached_property
+    def excitable(self) -> np.ndarray:
+        """Per muscle (model order): 1 where the excitation may rise above 0, 0 for a
+        paralysed or removed muscle, whose excitation and so activation stay at 0."""
+        return np.array([1.0 if self.params.excitable(n) else 0.0 for n in self.muscle_names])
+
     @property
     def coordinate_names(self) -> list[str]:
         return list(COORDINATES)
@@ -206,11 +212,20 @@ class Model:
         phi, phidot = q[3:9], qd[3:9]
         lmt = m.l0 - ca.mtimes(m.moment_arms, phi)
         f_see = m.f_max * mus.see_force(lmt, lce, m)  # N
+        if p.removed:  # an amputated muscle keeps its states (the layout is fixed) but pulls on nothing
+            f_see = f_see * ca.DM([0.0 if n in p.removed else 1.0 for n in p.muscle_names])
         m_muscle = ca.mtimes(m.moment_arms.T, f_see) if opt.muscles else ca.SX.zeros(6)
-        m_passive = ca.vertcat(*[passive_moment(phi[i], phidot[i], p.joints[j.rsplit("_", 1)[0]]) for i, j in enumerate(JOINTS)])
+        m_passive = ca.vertcat(*[self._passive(phi[i], phidot[i], j) for i, j in enumerate(JOINTS)])
         if not opt.passive_joints:
             m_passive = ca.SX.zeros(6)
         return lmt, f_see, m_muscle, m_passive
+
+    def _passive(self, phi, phidot, joint: str):
+        """The joint's own passive moment plus that of any device at it [N m]."""
+        moment = passive_moment(phi, phidot, self.params.joint(joint))
+        for device in self.params.devices_at(joint):
+            moment = moment + device.moment(phi, phidot)
+        return moment
 
     def _contact(self, sk: Skeleton, q, qd):
         """Element positions and forces per foot, and their generalised force."""
@@ -280,7 +295,25 @@ class Model:
             f"  states {self.nx}, controls {self.nu}; implicit residual {self.implicit.n_instructions()} instructions, "
             f"Jacobian functions {jac.n_out()} outputs",
         ]
-        return "\n".join(lines)
+        return "\n".join(lines + _intervention_lines(p))
+
+
+def _intervention_lines(p: Parameters) -> list[str]:
+    """What differs from an intact body, for the model summary; nothing for the packaged model."""
+    lines = [
+        f"  device {name} at {d.joint}: stiffness {d.stiffness:g} N m/rad, damping {d.damping:g} N m s/rad, "
+        f"neutral {np.degrees(d.neutral):g} deg"
+        for name, d in p.devices.items()
+    ]
+    if p.paralysed:
+        lines.append(f"  paralysed (excitation 0): {', '.join(p.paralysed)}")
+    if p.removed:
+        lines.append(f"  removed (no force, excitation 0): {', '.join(p.removed)}")
+    for name, s in p.sided_segments.items():
+        lines.append(f"  segment {name}: mass {s.mass:.4g} kg, inertia {s.inertia:.4g} kg m^2, length {s.length:.4g} m")
+    for name, j in p.sided_joints.items():
+        lines.append(f"  joint {name}: range {np.degrees(j.phi_min):g} to {np.degrees(j.phi_max):g} deg")
+    return lines
 
 
 def _other_side(name: str) -> str:

@@ -51,8 +51,9 @@ def isometric_curves(model: Model, joint: str, n_angles: int = 41, sweeps=None) 
     other_idx = model.coordinate_names.index(f"{other}_r")
     jrow = model.joint_names.index(f"{joint}_r")
     arms = model.muscle.moment_arms[:, jrow]
-    a_pos = (arms > 0).astype(float)
-    a_neg = (arms < 0).astype(float)
+    # "fully active" is what the muscle can do: a paralysed or removed one stays at 0
+    a_pos = (arms > 0) * model.excitable
+    a_neg = (arms < 0) * model.excitable
     solver = IsometricSolver(model)
     out = {k: np.zeros((len(others), n_angles)) for k in ("passive", "pos", "neg")}
     for i, o in enumerate(others):

@@ -88,7 +88,8 @@ class MetabolicArrays:
         e = p.metabolics
         v_fast = p.muscle_model.v_max
         return cls(
-            mass=np.array([e.muscle_mass(m) for m in p.muscles]),
+            # an amputated muscle is no tissue: it spends nothing (a paralysed one keeps its mass)
+            mass=np.array([0.0 if m.name in p.removed else e.muscle_mass(m) for m in p.muscles]),
             fast_twitch=np.array([e.fast_twitch[m.group] for m in p.muscles]),
             aerobic_factor=e.aerobic_factor,
             min_heat_rate=e.min_heat_rate,

@@ -23,7 +23,10 @@ from .units import to_si
 
 SIDES = ("r", "l")
 SEGMENT_NAMES = ("trunk", "thigh", "shank", "foot")
+LEG_SEGMENTS = ("thigh", "shank", "foot")
 JOINT_NAMES = ("hip", "knee", "ankle")
+# the six joints of the dynamics, in the model's order (hip_r, knee_r, ..., ankle_l)
+SIDED_JOINTS = tuple(f"{j}_{s}" for s in SIDES for j in JOINT_NAMES)
 MUSCLE_GROUPS = (
     "iliopsoas",
     "glutei",
@@ -151,6 +154,26 @@ class Metabolics:
 
 
 @dataclass(frozen=True)
+class Device:
+    """A passive rotational spring-damper at one joint of one leg (an ankle-foot orthosis, a
+    prosthetic ankle), in parallel with the joint's own passive moment:
+        M = stiffness * (neutral - phi) - damping * phidot."""
+
+    joint: str  # one of SIDED_JOINTS; "" until declared (validate refuses that)
+    stiffness: float = 0.0  # N m/rad
+    damping: float = 0.0  # N m s/rad
+    neutral: float = 0.0  # rad, the joint angle at which the spring is slack
+
+    def moment(self, phi, phidot):
+        return self.stiffness * (self.neutral - phi) - self.damping * phidot
+
+
+# Parameters fields that hold interventions; empty they are left out of to_dict(), so the
+# packaged model's digest (and every result and cache made before they existed) is unchanged
+INTERVENTION_FIELDS = ("sided_segments", "sided_joints", "devices", "paralysed", "removed")
+
+
+@dataclass(frozen=True)
 class Parameters:
     name: str
     gravity: float
@@ -160,12 +183,35 @@ class Parameters:
     muscles: tuple[Muscle, ...]  # 16: right leg then left, groups in MUSCLE_GROUPS order
     contact: Contact
     metabolics: Metabolics
+    # one leg's segment or joint where it differs from the shared record ("foot_r", "knee_l")
+    sided_segments: dict[str, Segment] = field(default_factory=dict)
+    sided_joints: dict[str, JointPassive] = field(default_factory=dict)
+    devices: dict[str, Device] = field(default_factory=dict)
+    # muscle names, model order. Paralysed: excitation fixed at 0, the passive elements still
+    # pull. Removed (an amputation): excitation 0 and no force on the skeleton at all.
+    paralysed: tuple[str, ...] = ()
+    removed: tuple[str, ...] = ()
     source: str = field(default="", compare=False)
+
+    def segment(self, name: str, side: str | None = None) -> Segment:
+        """A segment as one leg has it (``side`` "r" or "l"); the trunk has no side."""
+        return self.sided_segments.get(f"{name}_{side}", self.segments[name])
+
+    def joint(self, sided: str) -> JointPassive:
+        """The passive properties of one leg's joint, ``sided`` as in SIDED_JOINTS."""
+        return self.sided_joints.get(sided, self.joints[sided.rsplit("_", 1)[0]])
+
+    def devices_at(self, sided: str) -> list[Device]:
+        return [d for d in self.devices.values() if d.joint == sided]
+
+    def excitable(self, muscle: str) -> bool:
+        return muscle not in self.paralysed and muscle not in self.removed
 
     @property
     def body_mass(self) -> float:
-        s = self.segments
-        return s["trunk"].mass + 2.0 * (s["thigh"].mass + s["shank"].mass + s["foot"].mass)
+        # x + x == 2 x exactly: the packaged model's body mass keeps its last bit
+        r, l = (self.segment("thigh", s).mass + self.segment("shank", s).mass + self.segment("foot", s).mass for s in SIDES)
+        return self.segments["trunk"].mass + (r + l)
 
     @property
     def body_weight(self) -> float:
@@ -193,17 +239,19 @@ class Parameters:
 
     def scaled_body_mass(self, factor: float) -> "Parameters":
         """A copy with every segment mass and inertia scaled by ``factor``."""
-        segs = {
-            k: dataclasses.replace(s, mass=s.mass * factor, inertia=s.inertia * factor)
-            for k, s in self.segments.items()
-        }
-        out = dataclasses.replace(self, segments=segs)
+        def scale(table: dict[str, Segment]) -> dict[str, Segment]:
+            return {k: dataclasses.replace(s, mass=s.mass * factor, inertia=s.inertia * factor) for k, s in table.items()}
+
+        out = dataclasses.replace(self, segments=scale(self.segments), sided_segments=scale(self.sided_segments))
         validate(out)
         return out
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         d.pop("source")
+        for key in INTERVENTION_FIELDS:
+            if not d[key]:
+                d.pop(key)
         return d
 
     def digest(self) -> str:
@@ -424,16 +472,17 @@ def _nonnegative(value: float, path: str) -> None:
 def validate(p: Parameters) -> None:
     """Physical admissibility; raises ParameterError naming the first bad field."""
     _positive(p.gravity, "environment.gravity")
-    for name, s in p.segments.items():
+    for name, s in {**p.segments, **p.sided_segments}.items():
         _positive(s.mass, f"segments.{name}.mass")
         _positive(s.inertia, f"segments.{name}.inertia")
         _positive(s.length, f"segments.{name}.length")
-    for name, j in p.joints.items():
+    for name, j in {**p.joints, **p.sided_joints}.items():
         if not j.phi_min < j.phi_max:
             raise ParameterError(f"field 'joints.{name}.phi_min': must be below phi_max")
         for key in ("k_rom", "damping", "k_lin"):
             _nonnegative(getattr(j, key), f"joints.{name}.{key}")
         _positive(j.transition, f"joints.{name}.transition")
+    _validate_interventions(p)
     mm = p.muscle_model
     # ce_damping > 0 keeps the contraction equation solvable for lcedot
     for key in ("hill_a", "v_max", "t_act", "t_deact", "k_pee", "u_max", "ce_damping"):
@@ -458,6 +507,24 @@ def validate(p: Parameters) -> None:
         _nonnegative(getattr(c, key), f"contact.{key}")
     if not c.toe_x > c.heel_x:
         raise ParameterError("field 'contact.toe_x': must be ahead of heel_x")
+
+
+def _validate_interventions(p: Parameters) -> None:
+    for name, d in p.devices.items():
+        if d.joint not in SIDED_JOINTS:
+            raise ParameterError(
+                f"field 'devices.{name}.joint': missing; give the joint it acts at ({', '.join(SIDED_JOINTS)}) "
+                "or name the device afo_r, prosthesis_l, knee_r, ..."
+            )
+        for key in ("stiffness", "damping", "neutral"):
+            if not math.isfinite(getattr(d, key)):
+                raise ParameterError(f"field 'devices.{name}.{key}': must be finite")
+        _nonnegative(d.stiffness, f"devices.{name}.stiffness")
+        _nonnegative(d.damping, f"devices.{name}.damping")
+    for key in ("paralysed", "removed"):
+        for m in getattr(p, key):
+            if m not in p.muscle_names:
+                raise ParameterError(f"field '{key}': unknown muscle {m!r} (allowed: {', '.join(p.muscle_names)})")
 
 
 def _validate_metabolics(e: Metabolics) -> None:

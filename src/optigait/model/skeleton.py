@@ -77,8 +77,7 @@ class Skeleton:
         self.bodies = [self.trunk] + self.legs["r"].bodies + self.legs["l"].bodies
 
     def _leg(self, params: Parameters, side: str, angles) -> Leg:
-        seg = params.segments
-        th, sh, ft = seg["thigh"], seg["shank"], seg["foot"]
+        th, sh, ft = (params.segment(k, side) for k in ("thigh", "shank", "foot"))
         a_thigh = self.q[2] + angles[0]
         a_shank = a_thigh + angles[1]
         a_foot = a_shank + angles[2]

@@ -70,12 +70,12 @@ def standing_posture(model: Model, height_guess: float = 0.93) -> Standing:
     objective = ca.sumsqr(a) + 1e-2 * ca.sumsqr(q[2:])
 
     lb = np.concatenate([[0.5, -0.5], -0.6 * np.ones(6), 0.3 * np.ones(nm), np.zeros(nm)])
-    ub = np.concatenate([[1.2, 0.5], 0.6 * np.ones(6), 1.8 * np.ones(nm), np.ones(nm)])
+    ub = np.concatenate([[1.2, 0.5], 0.6 * np.ones(6), 1.8 * np.ones(nm), model.excitable])
     q0 = np.concatenate([[height_guess, 0.0], np.zeros(6)])
     lmt = np.asarray(model.muscle_tendon_lengths(np.concatenate([[0.0], q0]))).ravel()
     m = model.muscle
     lce0 = np.clip((lmt - m.see_slack) / m.l_ceopt, 0.4, 1.7)
-    z0 = np.concatenate([q0, lce0, 0.02 * np.ones(nm)])
+    z0 = np.concatenate([q0, lce0, 0.02 * model.excitable])
     solver = ca.nlpsol(
         "standing",
         "ipopt",

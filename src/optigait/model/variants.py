@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .interventions import FLAGS, asymmetries, scale_body, set_device, set_flag, set_record
 from .parameters import (
     _CONTACT_DIMS,
     _JOINT_DIMS,
@@ -36,7 +37,11 @@ from .parameters import (
     _MUSCLE_DIMS,
     _MUSCLE_MODEL_DIMS,
     _SEGMENT_DIMS,
+    JOINT_NAMES,
+    LEG_SEGMENTS,
     MUSCLE_GROUPS,
+    SEGMENT_NAMES,
+    SIDED_JOINTS,
     SIDES,
     ParameterError,
     Parameters,
@@ -47,7 +52,9 @@ from .units import to_si, units_of
 BASELINE = "baseline"
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _VALUE = re.compile(r"^\s*(?P<scale>x)?\s*(?P<number>[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*(?P<unit>\S.*?)?\s*$")
-_VARIANT_KEYS = ("name", "description", "set")
+_VARIANT_KEYS = ("name", "description", "devices", "set")
+_DEVICE_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*$")
+_TRUE, _FALSE = ("true", "yes", "1"), ("false", "no", "0")
 
 
 @dataclass(frozen=True)
@@ -81,39 +88,68 @@ class Variant:
         return {"name": self.name, "description": self.description, "set": {o.path: o.text for o in self.overrides}}
 
 
+_DEVICE_DIMS = {"joint": "joint", "stiffness": "rotational stiffness", "damping": "rotational damping", "neutral": "angle"}
+_BODY_DIMS = {"mass_scale": "factor", "height_scale": "factor"}
+# body.height_scale keeps the standing hip height (0.95 m unscaled) inside the gait bounds
+# of the hip height (problem/bounds.py TRUNK_Y, 0.5-1.3 m) and standing's (0.5-1.2 m)
+HEIGHT_SCALE = (0.7, 1.25)
+# table -> (fields, record names, what a record is called)
+_RECORDS = {
+    "segments": (_SEGMENT_DIMS, SEGMENT_NAMES + tuple(f"{k}_{s}" for k in LEG_SEGMENTS for s in SIDES), "segment"),
+    "joints": (_JOINT_DIMS, JOINT_NAMES + SIDED_JOINTS, "joint"),
+    "muscles": ({**_MUSCLE_DIMS, **{f: "flag" for f in FLAGS}}, MUSCLE_GROUPS + tuple(f"{g}_{s}" for g in MUSCLE_GROUPS for s in SIDES), "muscle"),
+}
+_FLAT = {
+    "muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"},
+    "metabolics": _METABOLIC_DIMS, "body": _BODY_DIMS,
+}
+_ALLOWED = (
+    "segments.<segment>[_r|_l].<field>, joints.<joint>[_r|_l].<field>, muscles.<muscle>[_r|_l].<field>, devices.<name>.<field>, "
+    "body.mass_scale, body.height_scale, muscle_model.<field>, contact.<field>, environment.gravity, metabolics.<field>, metabolics.fast_twitch.<group>"
+)
+
+
+def _record_dims(path: str, head: str, record: str, key: str) -> str:
+    dims, records, what = _RECORDS[head]
+    if record not in records:
+        base, _, side = record.rpartition("_")
+        if head != "muscles" and f"{base}_r" in records:
+            raise ParameterError(f"--set {path}: unknown side {side!r} of {what} {base!r} (allowed: {', '.join(SIDES)})")
+        raise ParameterError(f"--set {path}: unknown {what} {record!r} (allowed: {', '.join(records)})")
+    if key not in dims:
+        raise ParameterError(f"--set {path}: unknown field {key!r} (allowed: {', '.join(dims)})")
+    return dims[key]
+
+
 def _dims(path: str) -> tuple[str, str]:
     """(dimension, table) of a parameter path; ParameterError for an unknown one."""
     parts = path.split(".")
-    tables = {
-        "segments": (_SEGMENT_DIMS, ("trunk", "thigh", "shank", "foot")),
-        "joints": (_JOINT_DIMS, ("hip", "knee", "ankle")),
-        "muscles": (_MUSCLE_DIMS, MUSCLE_GROUPS + tuple(f"{g}_{s}" for g in MUSCLE_GROUPS for s in SIDES)),
-    }
-    flat = {"muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"}, "metabolics": _METABOLIC_DIMS}
     head = parts[0]
     if parts[:2] == ["metabolics", "fast_twitch"] and len(parts) == 3:
         if parts[2] not in MUSCLE_GROUPS:
             raise ParameterError(f"--set {path}: unknown muscle group {parts[2]!r} (allowed: {', '.join(MUSCLE_GROUPS)})")
         return "dimensionless", head
-    if head in tables and len(parts) == 3:
-        dims, records = tables[head]
-        if parts[1] not in records:
-            raise ParameterError(f"--set {path}: unknown {head[:-1] if head != 'muscles' else 'muscle'} {parts[1]!r} (allowed: {', '.join(records)})")
-        if parts[2] not in dims:
-            raise ParameterError(f"--set {path}: unknown field {parts[2]!r} (allowed: {', '.join(dims)})")
-        return dims[parts[2]], head
-    if head in flat and len(parts) == 2:
-        if parts[1] not in flat[head]:
-            raise ParameterError(f"--set {path}: unknown field {parts[1]!r} (allowed: {', '.join(flat[head])})")
-        return flat[head][parts[1]], head
-    allowed = "segments.<segment>.<field>, joints.<joint>.<field>, muscles.<muscle>[_r|_l].<field>, muscle_model.<field>, contact.<field>, environment.gravity, metabolics.<field>, metabolics.fast_twitch.<group>"
-    raise ParameterError(f"--set {path}: unknown parameter (allowed: {allowed})")
+    if head in _RECORDS and len(parts) == 3:
+        return _record_dims(path, head, parts[1], parts[2]), head
+    if head == "devices" and len(parts) == 3:
+        if not _DEVICE_NAME.match(parts[1]):
+            raise ParameterError(f"--set {path}: a device name is letters, digits, '_' or '-', starting with a letter")
+        if parts[2] not in _DEVICE_DIMS:
+            raise ParameterError(f"--set {path}: unknown field {parts[2]!r} (allowed: {', '.join(_DEVICE_DIMS)})")
+        return _DEVICE_DIMS[parts[2]], head
+    if head in _FLAT and len(parts) == 2:
+        if parts[1] not in _FLAT[head]:
+            raise ParameterError(f"--set {path}: unknown field {parts[1]!r} (allowed: {', '.join(_FLAT[head])})")
+        return _FLAT[head][parts[1]], head
+    raise ParameterError(f"--set {path}: unknown parameter (allowed: {_ALLOWED})")
 
 
 def parse_override(path: str, raw: Any) -> Override:
     """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI."""
     path = path.strip()
     dim, _ = _dims(path)
+    if dim in ("flag", "joint", "factor"):
+        return _parse_word(path, dim, raw)
     text = str(raw).strip() if not isinstance(raw, bool) else None
     if text is None or text == "":
         raise ParameterError(f"--set {path}: give a value (a number with a unit, or x<factor>)")
@@ -143,6 +179,29 @@ def parse_override(path: str, raw: Any) -> Override:
         raise ParameterError(f"--set {path}: {exc}") from None
 
 
+def _parse_word(path: str, dim: str, raw: Any) -> Override:
+    """A yes/no flag (true/false), a joint name (ankle_r), or a plain factor (1.2 or x1.2)."""
+    text = str(raw).strip().lower() if isinstance(raw, bool) else str(raw).strip()
+    if dim == "flag":
+        if text.lower() not in _TRUE + _FALSE:
+            raise ParameterError(f"--set {path}: write true or false, got {text!r}")
+        return Override(path, text, value=text.lower() in _TRUE)
+    if dim == "joint":
+        if text not in SIDED_JOINTS:
+            raise ParameterError(f"--set {path}: unknown joint {text!r} (allowed: {', '.join(SIDED_JOINTS)})")
+        return Override(path, text, value=text)
+    m = _VALUE.match(text) if not isinstance(raw, bool) else None
+    if not m or m["unit"]:
+        raise ParameterError(f"--set {path}: give a factor, e.g. 1.2 (no unit), got {text!r}")
+    number = float(m["number"])
+    if not number > 0:
+        raise ParameterError(f"--set {path}: must be > 0, got {text!r}")
+    low, high = HEIGHT_SCALE
+    if path == "body.height_scale" and not low <= number <= high:
+        raise ParameterError(f"--set {path}: must be in [{low}, {high}] (the gait bounds of the hip height), got {text!r}")
+    return Override(path, text, value=number)
+
+
 def parse_assignment(text: str) -> Override:
     """``NAME=VALUE`` from the command line."""
     name, sep, value = text.partition("=")
@@ -156,6 +215,8 @@ def apply_override(params: Parameters, o: Override) -> Parameters:
     head = parts[0]
     if head == "environment":
         return dataclasses.replace(params, gravity=o.new_value(params.gravity))
+    if head == "body":
+        return scale_body(params, **{parts[1].removesuffix("_scale"): o.value})
     if head == "metabolics" and len(parts) == 3:
         record = params.metabolics
         fractions = {**record.fast_twitch, parts[2]: o.new_value(record.fast_twitch[parts[2]])}
@@ -168,31 +229,34 @@ def apply_override(params: Parameters, o: Override) -> Parameters:
             new = int(new)
         return dataclasses.replace(params, **{head: dataclasses.replace(record, **{key: new})})
     name, key = parts[1], parts[2]
+    if head == "devices":
+        return set_device(params, name, key, o.new_value)
     if head == "muscles":
         targets = {name} if name in params.muscle_names else {f"{name}_{s}" for s in SIDES}
+        if key in FLAGS:
+            return set_flag(params, targets, key, o.value)
         muscles = tuple(
             dataclasses.replace(m, **{key: o.new_value(getattr(m, key))}) if m.name in targets else m for m in params.muscles
         )
         return dataclasses.replace(params, muscles=muscles)
-    table = dict(getattr(params, head))
-    table[name] = dataclasses.replace(table[name], **{key: o.new_value(getattr(table[name], key))})
-    return dataclasses.replace(params, **{head: table})
+    return set_record(params, head, name, key, o.new_value)
 
 
-def one_sided_muscles(params: Parameters) -> list[str]:
-    """Muscle groups whose right and left properties differ (the model is not symmetric)."""
-    by_name = {m.name: m for m in params.muscles}
-    return [g for g in MUSCLE_GROUPS if dataclasses.replace(by_name[f"{g}_r"], name="") != dataclasses.replace(by_name[f"{g}_l"], name="")]
+def _one_sided(o: Override) -> bool:
+    parts = o.path.split(".")
+    return parts[0] == "devices" or (len(parts) == 3 and parts[1].endswith(("_r", "_l")))
 
 
 def require_symmetric(params: Parameters, variant: Variant) -> None:
-    """Half-cycle solves mirror one leg onto the other: refuse a model whose legs differ."""
-    groups = one_sided_muscles(params)
-    if groups:
-        entries = [o.path for o in variant.overrides if o.path.split(".")[1].endswith(("_r", "_l"))]
+    """Half-cycle solves mirror one leg onto the other: refuse a model whose legs differ
+    (one leg's muscles, segments, joints or devices), naming the entries that made it so."""
+    differ = asymmetries(params)
+    if differ:
+        entries = [o.path for o in variant.overrides if _one_sided(o)]
         raise ParameterError(
-            f"--set {', '.join(entries) or groups[0]}: the legs differ ({', '.join(groups)}), but a half-cycle solve "
-            "mirrors one leg onto the other; change both legs (muscles.<group>.<field>)"
+            f"--set {', '.join(entries) or differ[0]}: the legs differ ({', '.join(differ)}), but a half-cycle solve "
+            "mirrors one leg onto the other; change both legs (muscles.<group>.<field>, segments.<segment>.<field>, "
+            "a device on each side) or use `optigait model` (full-cycle solves are not built yet)"
         )
 
 
@@ -203,7 +267,19 @@ def validate_named(params: Parameters, overrides: tuple[Override, ...]) -> None:
     except ParameterError as exc:
         if not overrides:
             raise
-        raise ParameterError(f"--set {', '.join(o.path + '=' + o.text for o in overrides)}: {exc}") from None
+        named = [o for o in overrides if _made(o, str(exc))] or list(overrides)
+        raise ParameterError(f"--set {', '.join(o.path + '=' + o.text for o in named)}: {exc}") from None
+
+
+def _made(o: Override, message: str) -> bool:
+    """Whether override ``o`` touched the record of the field a validation message names
+    (``field 'joints.knee_r.phi_min'`` was made bad by ``joints.knee_r.phi_max``)."""
+    m = re.match(r"field '([^.']+)\.?([^.']*)", message)
+    if not m:
+        return False
+    head, record = m.groups()
+    parts = o.path.split(".")
+    return parts[0] == head and (not record or len(parts) < 3 or parts[1] == record or parts[1].startswith(record + "_"))
 
 
 def variant_from_dict(doc: Any, where: str) -> Variant:
@@ -219,6 +295,7 @@ def variant_from_dict(doc: Any, where: str) -> Variant:
     entries = doc.get("set", {})
     if not isinstance(entries, dict):
         raise ParameterError(f"{where}.set: must be a table of \"parameter.path\" = value")
+    entries = {**_device_entries(doc.get("devices", {}), where), **entries}
     try:
         overrides = tuple(parse_override(k, v) for k, v in entries.items())
     except ParameterError as exc:
@@ -227,6 +304,15 @@ def variant_from_dict(doc: Any, where: str) -> Variant:
     if not isinstance(description, str):
         raise ParameterError(f"{where}.description: must be text")
     return Variant(name=name, overrides=overrides, description=description)
+
+
+def _device_entries(devices: Any, where: str) -> dict[str, Any]:
+    """``[devices.afo_r]`` tables (joint = "ankle_r", stiffness = "200 N*m/rad", ...) as
+    ``devices.afo_r.<field>`` entries, so that they are parsed, recorded and replayed exactly
+    as the same entries under ``[set]``."""
+    if not isinstance(devices, dict) or not all(isinstance(d, dict) for d in devices.values()):
+        raise ParameterError(f"{where}.devices: must hold one table per device, e.g. [devices.afo_r] with joint, stiffness, damping, neutral")
+    return {f"devices.{name}.{key}": value for name, fields in devices.items() for key, value in fields.items()}
 
 
 def load_variant(path: str | Path) -> Variant:

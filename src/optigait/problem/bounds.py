@@ -28,20 +28,23 @@ def state_bounds(model: Model, speed: float, duration_ub: float) -> tuple[np.nda
     bound("trunk_y", TRUNK_Y)
     bound("trunk_angle", TRUNK_ANGLE)
     for joint in model.joint_names:
-        j = model.params.joints[joint.rsplit("_", 1)[0]]
+        j = model.params.joint(joint)
         bound(joint, (j.phi_min, j.phi_max))
     for c in model.coordinate_names:
         bound(f"{c}_dot", (-ANGULAR_SPEED, ANGULAR_SPEED))
     bound("trunk_x_dot", TRUNK_X_DOT)
     bound("trunk_y_dot", TRUNK_Y_DOT)
-    for muscle in model.muscle_names:
+    for muscle, top in zip(model.muscle_names, model.excitable):
         bound(f"lce_{muscle}", LCE)
-        bound(f"a_{muscle}", (0.0, 1.0))
+        # a paralysed muscle's activation decays to 0 under u = 0 and periodicity keeps it there;
+        # bounding it at 0 too says so to the solver instead of leaving it to find out
+        bound(f"a_{muscle}", (0.0, top))
     return lo, hi
 
 
 def control_bounds(model: Model) -> tuple[np.ndarray, np.ndarray]:
-    return np.zeros(model.nu), np.ones(model.nu)
+    """Excitations in [0, 1]; [0, 0] for a paralysed or removed muscle."""
+    return np.zeros(model.nu), model.excitable.copy()
 
 
 def state_scale(model: Model) -> np.ndarray:

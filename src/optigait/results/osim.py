@@ -69,10 +69,9 @@ class _Writer:
 
     def joint_centre(self, joint: str, side: str) -> tuple[float, float, float]:
         """The joint's position in its parent body's frame."""
-        seg = self.p.segments
         if joint == "hip":
             return (0.0, 0.0, HIP_Z[side])
-        return (0.0, -(seg["thigh"] if joint == "knee" else seg["shank"]).length, 0.0)
+        return (0.0, -self.p.segment("thigh" if joint == "knee" else "shank", side).length, 0.0)
 
     @staticmethod
     def segment_of(joint: str, side: str, child: bool) -> str:
@@ -82,7 +81,7 @@ class _Writer:
 
     # ------------------------------------------------------------------ bodies
     def body(self, parent: ET.Element, name: str) -> None:
-        seg = self.p.segments[name.split("_")[0]]
+        seg = self.p.segment(*name.split("_"))
         body = _sub(parent, "Body", name=name)
         # a limb drawn as an ellipsoid between the segment's joints; the foot along the sole
         if name == "trunk":
