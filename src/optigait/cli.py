@@ -59,6 +59,9 @@ def cmd_model(args: argparse.Namespace) -> int:
     out = _out_folder(args.out)
     model = _load_model(args, symmetric=False)
     print(model.summary())
+    variant = _variant(args)
+    if variant.overrides:
+        print(f"variant {variant.name}: {variant.description or 'no description'} ({len(variant.overrides)} entries)")
     t0 = time.perf_counter()
     st = standing_posture(model)
     seconds = time.perf_counter() - t0
@@ -371,11 +374,15 @@ class _Setting(argparse.Action):
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
-    p.add_argument("--variant", metavar="FILE", help="variant file [TOML: name, [set] table of parameter overrides] (default: none)")
+    p.add_argument(
+        "--variant", metavar="FILE",
+        help="variant file [TOML: name, [set] table of parameter overrides, [devices.<name>] tables]; examples in studies/interventions/ (default: none)",
+    )
     p.add_argument(
         "--set", action="append", metavar="NAME=VALUE",
         help="override one parameter by its parameter-file name [in any unit of its dimension, or x<factor>]: "
-        "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5; repeatable, after --variant (default: none)",
+        "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5, muscles.soleus_r.paralysed=true, "
+        "devices.afo_r.stiffness=200N*m/rad, segments.foot_r.mass=0.8kg, body.mass_scale=1.2; repeatable, after --variant (default: none)",
     )
 
 
