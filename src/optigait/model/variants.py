@@ -8,6 +8,10 @@ a unit, or a factor:
     muscles.vasti.f_max=x0.5          "x" scales the current value (both legs)
     muscles.vasti_r.f_max=x0.5        one leg only
     contact.n_elements=2              whole numbers and dimensionless fields need no unit
+    devices.afo_r.stiffness=200N*m/rad   interventions (model/interventions.py): devices,
+    muscles.soleus_r.paralysed=true      paralysed or removed muscles, one leg's segment or
+    segments.foot_r.mass=0.8kg           joint, whole-body scaling
+    body.mass_scale=1.2
 
 A variant file (TOML) holds the same entries under ``[set]``:
 
@@ -15,6 +19,8 @@ A variant file (TOML) holds the same entries under ``[set]``:
     [set]
     "joints.knee.phi_max" = "0 deg"
     "contact.n_elements" = 2
+    [devices.afo_r]                     the same as "devices.afo_r.stiffness" = ... under [set]
+    stiffness = "200 N*m/rad"
 
 Overrides are applied in order to frozen parameter objects and the result is validated, so
 a variant can never hold a value the parameter file itself would refuse.
