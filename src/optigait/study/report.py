@@ -224,6 +224,7 @@ def build_report(
         + html_parts.table(t2, report_text.TABLE2_COLUMNS)
         + f"<p>Pearson correlation: {'-' if corr is None else f'{corr:.3f}'}</p>",
         "<h2>Solves</h2>" + html_parts.table(rows, report_text.SOLVE_COLUMNS),
+        "<h2>Gait measures of each solve</h2>" + html_parts.table(rows, report_text.MEASURE_COLUMNS),
         "<h2>Figures</h2>",
     ]
     for name, fig in figs.items():

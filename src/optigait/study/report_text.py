@@ -19,6 +19,11 @@ SOLVE_COLUMNS = {
     "solve_time_s": "solve time (s)",
     "kept": "kept",
     "local_minimum": "local minimum",
+}
+# the gait measures of every solve, a table of their own: beside the solve columns they ran
+# off a 1280 px page
+MEASURE_COLUMNS = {
+    "task": "solve",
     "peak_stance_knee_flexion_deg": "peak stance knee flexion (deg)",
     "peak_vasti_activation": "peak Vasti activation (0–1)",
     "impact_peak_grf_bw": "impact GRF peak (body weights)",
