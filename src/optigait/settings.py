@@ -24,6 +24,9 @@ MAX_SPEED = 5.0  # m/s: faster is not walking, and not a model regime we check
 # less co-contraction in the guess of every prediction (peak activation 0.91 at 0.1, 0.66 at 30).
 TRACKING_EFFORT_WEIGHT = 30.0
 
+# "auto": half for a left-right symmetric model, full otherwise (problem.gait.choose_cycle)
+CYCLE_CHOICES = ("auto", "half", "full")
+
 COUNT_UNITS = ("intervals", "iterations")  # units that are counts: "a whole number of ..."
 
 
@@ -47,6 +50,9 @@ class Field:
     open_low: bool = False
     open_high: bool = False
     choices: tuple[str, ...] = ()
+    # a setting added after study folders were recorded: left out of the study record (and so
+    # of the study's and its tasks' digests) while it has its default, so those folders resume
+    recorded_at_default: bool = True
 
     def spelling(self, front_end: str) -> str:
         """The field's name for ``front_end``: "cli" (its flag), "study" (its key), or
@@ -108,11 +114,11 @@ def _above(value, bound, strict: bool) -> bool:
 FIELDS: tuple[Field, ...] = (
     Field("speed", float, 1.1, "m/s", "average walking speed", flag="--speed", key="speed", low=0.0, high=MAX_SPEED, open_low=True),
     Field(
-        "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes)",
+        "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N)",
         flag="--intervals", key="nodes", flag_aliases=("--nodes",), key_aliases=("intervals",), low=5,
     ),
     Field("scheme", str, "euler", "", "transcription scheme", flag="--scheme", key="scheme", choices=tuple(SCHEMES)),
-    Field("duration_bounds", tuple, (0.3, 0.9), "s", "bounds of the half-cycle duration"),
+    Field("duration_bounds", tuple, (0.3, 0.9), "s", "bounds of the half-cycle duration (doubled for a full cycle)"),
     Field(
         "tolerance", float, 1e-6, "1", "IPOPT tolerance (the objective is scaled to 1 at the guess)",
         flag="--tol", key="tolerance", low=0.0, high=1.0, open_low=True, open_high=True,
@@ -121,6 +127,11 @@ FIELDS: tuple[Field, ...] = (
     Field(
         "tracking_effort_weight", float, TRACKING_EFFORT_WEIGHT, "1", "weight of the p = 2 effort term in the tracking problem",
         flag="--tracking-effort-weight", key="tracking_effort_weight", low=0.0, high=1e3, open_high=True,
+    ),
+    Field(
+        "cycle", str, "auto", "", "gait cycle solved: half (left-right symmetry), full (plain periodicity, 2 x intervals), "
+        "auto (full when the legs differ, else half)",
+        flag="--cycle", key="cycle", choices=CYCLE_CHOICES, recorded_at_default=False,
     ),
 )
 FIELD = {f.name: f for f in FIELDS}
@@ -163,15 +174,21 @@ class _SettingsBase:
 
     @property
     def intervals(self) -> int:
-        """Collocation intervals over the half cycle (the field ``nodes``: N intervals, N + 1 nodes)."""
+        """Collocation intervals over the half cycle (the field ``nodes``: N intervals, N + 1 nodes);
+        a full-cycle solve has twice as many, so that both meshes have the same time step."""
         return self.nodes
 
     def ipopt(self) -> dict:
         return {"tol": self.tolerance, "max_iter": self.max_iterations}
 
     def study_dict(self) -> dict:
-        """The settings a study file holds, by their study-file keys."""
-        return {f.key: getattr(self, f.name) for f in FIELDS if f.key}
+        """The settings a study file holds, by their study-file keys (see ``recorded``)."""
+        return {f.key: getattr(self, f.name) for f in FIELDS if f.key and f.name in self.recorded()}
+
+    def recorded(self) -> dict:
+        """The settings by name as study records and task digests hold them: all but those
+        declared ``recorded_at_default=False`` while they have their default."""
+        return {f.name: getattr(self, f.name) for f in FIELDS if f.recorded_at_default or getattr(self, f.name) != f.default}
 
 
 Settings = dataclasses.make_dataclass(

@@ -148,6 +148,18 @@ class Model:
             return ca.mtimes(ca.DM(mirror), x) + ca.DM(forward) * distance
         return np.asarray(x, dtype=float) @ mirror.T + forward * distance
 
+    def cycle_later(self, x, distance):
+        """The state a whole gait cycle later by plain periodicity: the same state with the
+        body ``distance`` [m] further forward; ``x`` and ``distance`` as ``half_cycle_later``."""
+        n = x.shape[0] if isinstance(x, (ca.SX, ca.MX)) else np.shape(x)[-1]
+        if n not in (self.nq, self.nx):
+            raise ValueError(f"cycle_later: {n} values, neither a state ({self.nx}) nor coordinates ({self.nq})")
+        forward = np.zeros(n)
+        forward[self.state_index("trunk_x")] = 1.0
+        if isinstance(x, (ca.SX, ca.MX)):
+            return x + ca.DM(forward) * distance
+        return np.asarray(x, dtype=float) + forward * distance
+
     # ----------------------------------------------------------------- expressions
     def _build(self) -> None:
         """The model's expressions, once, and every Function made from them."""

@@ -125,8 +125,9 @@ def family_cost(name: str) -> Effort:
 class Tracking(CostTerm):
     """Mean squared SD-normalised deviation from a data set's mean of hip, knee, ankle angles
     and, where the data have them, both GRF components, both legs. Winter's data unless
-    ``data`` is given. Normalised time tau of the half cycle maps to 50*tau % of the gait
-    cycle; the left leg is the data's left columns at the same percent."""
+    ``data`` is given. Time tau in half cycles maps to 50*tau % of the gait cycle (0..50 % over
+    a half-cycle solve, 0..100 % over a full one); the left leg is the data's left columns at
+    the same percent (the data's own left leg, half a cycle after the right in Winter's)."""
 
     data: GaitData = field(default_factory=winter_data)
     weight: float = 1.0

@@ -1,6 +1,6 @@
 """The periodic, bilaterally symmetric gait problem of Ackermann & van den Bogert (2010).
 
-Over half a gait cycle of free duration T:
+Over half a gait cycle of free duration T (``cycle="half"``):
 
     minimise   sum_terms  weight * (1/T) * integral L_term(x, xdot, u) dt
     subject to implicit model dynamics f(x, xdot, u) = 0,
@@ -8,6 +8,11 @@ Over half a gait cycle of free duration T:
                trunk_x(0) = 0                               (the ground has no origin)
                0 <= u <= 1, 0 <= a <= 1, joint angles in the model's range, ...
                optionally  f_y,foot(t) <= max_vertical_grf_bw * body weight
+
+With one leg changed the legs' symmetry does not hold, and the problem covers the whole
+cycle instead (``cycle="full"``, twice the duration bounds): the same, with plain periodicity
+
+               x(T) = x(0) + [speed*T, 0, ..., 0]
 """
 
 from __future__ import annotations
@@ -17,8 +22,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..model import Model
-from ..settings import check, default
+from ..model import Model, Parameters
+from ..model.interventions import asymmetries
+from ..settings import FIELD, SettingsError, check, default
 from ..transcription import OCP
 from . import bounds
 from .costs import CostError, CostTerm
@@ -30,6 +36,27 @@ def check_max_grf(limit: float | None) -> None:
         raise CostError(f"max-grf: must be > 1 body weight (one foot carries the body in single support), got {limit!r}")
 
 
+CYCLES = ("half", "full")  # what a problem covers; the setting's "auto" is resolved by choose_cycle
+
+
+def choose_cycle(params: Parameters, requested: str = "auto", entries: tuple[str, ...] = ()) -> str:
+    """The cycle a solve of this model covers: ``requested`` ("half" or "full"), or for "auto"
+    half when the legs are alike and full when they differ (a half cycle mirrors one leg onto
+    the other). Half for legs that differ raises SettingsError (field ``cycle``), naming the
+    ``entries`` (the variant's one-sided paths) or else what differs."""
+    check("cycle", requested)
+    differ = asymmetries(params)
+    if requested == "half" and differ:
+        raise SettingsError(
+            FIELD["cycle"],
+            f"half: the legs differ ({', '.join(entries or differ)}), and a half-cycle solve mirrors one leg onto the "
+            "other; use full, or leave the setting out (auto: full for such a model)",
+        )
+    if requested == "auto":
+        return "full" if differ else "half"
+    return requested
+
+
 @dataclass
 class GaitProblem:
     model: Model
@@ -37,6 +64,12 @@ class GaitProblem:
     speed: float = default("speed")  # m/s, average forward speed
     duration: tuple[float, float] = default("duration_bounds")  # s, bounds of the half-cycle duration
     max_vertical_grf_bw: float | None = None  # optional limit on each foot's vertical GRF [body weights]
+    cycle: str = "half"  # "half": symmetric boundary over half a cycle; "full": plain periodicity over the cycle
+
+    @property
+    def half_cycles(self) -> int:
+        """How many half cycles the problem covers (its duration bounds are this many times ``duration``)."""
+        return CYCLES.index(self.cycle) + 1
 
     def __post_init__(self):
         # the settings' own rules (SettingsError): a problem may be built without a Settings
@@ -45,6 +78,8 @@ class GaitProblem:
         if not self.costs:
             raise CostError("cost: at least one cost term is needed")
         check_max_grf(self.max_vertical_grf_bw)
+        if self.cycle not in CYCLES:
+            raise SettingsError(FIELD["cycle"], f"a problem covers {' or '.join(CYCLES)}, got {self.cycle!r} (choose_cycle resolves auto)")
 
     def ocp(self) -> OCP:
         m = self.model
@@ -55,19 +90,19 @@ class GaitProblem:
         stage = self._stage_cost(x, xd, u, p)
         dynamics = ca.Function("dynamics", [x, xd, u], [m.implicit(x, xd, u)])
 
-        x0 = ca.SX.sym("x0", m.nx)
-        x1 = ca.SX.sym("x1", m.nx)
-        t = ca.SX.sym("T")
-        boundary = ca.Function("symmetry", [x0, x1, t], [x1 - m.half_cycle_later(x0, self.speed * t)])
+        boundary = self._boundary()
+        span = self.half_cycles
+        duration = (span * self.duration[0], span * self.duration[1])
 
-        xl, xu = bounds.state_bounds(m, self.speed, self.duration[1])
+        xl, xu = bounds.state_bounds(m, self.speed, duration[1])
         ul, uu = bounds.control_bounds(m)
         first_lb, first_ub = xl.copy(), xu.copy()
         origin = m.state_index("trunk_x")
         first_lb[origin] = first_ub[origin] = 0.0
 
         def stage_parameters(tau):
-            blocks = [np.asarray(c.parameters(tau), dtype=float).reshape(c.n_parameters, len(tau)) for c in self.costs]
+            # the terms see time in half cycles (0..1 over the half cycle, 0..2 over the full one)
+            blocks = [np.asarray(c.parameters(span * tau), dtype=float).reshape(c.n_parameters, len(tau)) for c in self.costs]
             return np.vstack(blocks) if blocks else np.zeros((0, len(tau)))
 
         path = path_lb = path_ub = None
@@ -90,8 +125,8 @@ class GaitProblem:
             x_ub=xu,
             u_lb=ul,
             u_ub=uu,
-            duration_lb=self.duration[0],
-            duration_ub=self.duration[1],
+            duration_lb=duration[0],
+            duration_ub=duration[1],
             x_scale=bounds.state_scale(m),
             residual_scale=bounds.residual_scale(m),
             stage_parameters=stage_parameters,
@@ -101,6 +136,17 @@ class GaitProblem:
             path_lb=path_lb,
             path_ub=path_ub,
         )
+
+    def _boundary(self) -> ca.Function:
+        """g(x(0), x(T), T) = 0: the symmetric boundary of a half cycle, or the periodic one of a
+        full cycle; either way the body advances speed * T."""
+        m = self.model
+        x0 = ca.SX.sym("x0", m.nx)
+        x1 = ca.SX.sym("x1", m.nx)
+        t = ca.SX.sym("T")
+        if self.cycle == "full":
+            return ca.Function("periodicity", [x0, x1, t], [x1 - m.cycle_later(x0, self.speed * t)])
+        return ca.Function("symmetry", [x0, x1, t], [x1 - m.half_cycle_later(x0, self.speed * t)])
 
     def _stage_cost(self, x, xd, u, p) -> ca.Function:
         """All terms as one Function of (x, u, p), or of (x, xdot, u, p) when a term needs
@@ -116,6 +162,7 @@ class GaitProblem:
 
     def describe(self) -> dict:
         return {
+            "cycle": self.cycle,
             "speed_m_s": self.speed,
             "half_cycle_duration_bounds_s": list(self.duration),
             "costs": [c.describe() for c in self.costs],

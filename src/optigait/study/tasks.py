@@ -41,7 +41,7 @@ class Task:
     def digest(self, config: StudyConfig, model_digest: str) -> str:
         spec = {
             "task": asdict(self),
-            "settings": asdict(config.settings()),
+            "settings": config.settings().recorded(),
             "cost": config.cost(self.cost).describe() if self.cost else "winter_tracking",
             "model": model_digest,
         }
