@@ -18,7 +18,7 @@ import scipy
 from . import __version__
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
-from .problem.gait import GaitProblem
+from .problem.gait import GaitProblem, choose_cycle
 from .problem.gait_data import GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
@@ -38,11 +38,32 @@ def versions() -> dict[str, str]:
     }
 
 
-def guess_from_solution(sol: Solution, settings: Settings) -> Trajectory:
+def solve_cycle(model: Model, settings: Settings) -> str:
+    """"half" or "full": the cycle a solve of ``model`` with ``settings`` covers (choose_cycle)."""
+    return choose_cycle(model.params, settings.cycle)
+
+
+def guess_from_solution(sol: Solution, settings: Settings, model: Model | None = None) -> Trajectory:
     """An earlier solution as an initial guess: the same strides at the settings' speed
-    (``problem.guess.at_speed``), resampled to the mesh."""
-    traj = Trajectory(x=sol.states, u=sol.controls[1:], duration=sol.duration)
-    return resample(at_speed(traj, sol.state_names, sol.advance, settings.speed, settings.duration_bounds), settings.nodes)
+    (``problem.guess.at_speed``), resampled to the mesh. For a full-cycle solve of ``model``
+    a half-cycle solution is unfolded to the full cycle (``Solution.full_cycle``); for a
+    half-cycle solve a full-cycle solution gives its first half (a starting point only).
+    Without ``model`` the cycle is the settings' with auto taken as half (symmetric legs)."""
+    cycle = solve_cycle(model, settings) if model is not None else ("full" if settings.cycle == "full" else "half")
+    if cycle == "full" and sol.cycle == "half" and model is None:
+        raise ValueError("guess_from_solution: unfolding a half cycle to a full one needs the model")
+    source = sol.full_cycle(model) if cycle == "full" else sol.first_half()
+    span = source.half_cycles
+    bounds = (span * settings.duration_bounds[0], span * settings.duration_bounds[1])
+    traj = Trajectory(x=source.states, u=source.controls[1:], duration=source.duration)
+    return resample(at_speed(traj, source.state_names, source.advance, settings.speed, bounds), span * settings.nodes)
+
+
+def guess_note(sol: Solution, cycle: str) -> str:
+    """What ``guess_from_solution`` did to a solution's cycle, for the guess description."""
+    if sol.cycle == cycle:
+        return ""
+    return " (unfolded to the full cycle)" if cycle == "full" else " (the first half of its full cycle)"
 
 
 @dataclass
@@ -73,10 +94,12 @@ def build_gait(
     ``max_vertical_grf_bw``: an optional limit on each foot's vertical GRF."""
     with deferred_interrupt():
         problem = GaitProblem(
-            model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw
+            model, costs, speed=settings.speed, duration=duration_bounds or settings.duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw,
+            cycle=solve_cycle(model, settings),
         )
         check_interrupt()
-        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes)
+        # the settings' intervals are per half cycle: a full cycle gets twice as many, the same step
+        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes * problem.half_cycles)
     return GaitNLP(model, problem, settings, transcription)
 
 
@@ -94,7 +117,10 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
     traj = result.trajectory
     n = traj.x.shape[0] - 1
     time = np.linspace(0.0, traj.duration, n + 1)
-    controls = np.vstack([model.mirror_control(traj.u[-1]), traj.u])
+    # row 0 holds the control of the interval before the first node: by symmetry the mirror of
+    # the last one, by periodicity the last one itself
+    first = traj.u[-1] if problem.cycle == "full" else model.mirror_control(traj.u[-1])
+    controls = np.vstack([first, traj.u])
     grf = np.array([np.asarray(model.ground_reaction(x=traj.x[k])["grf"]).ravel() for k in range(n + 1)])
     meta = {
         "kind": kind,
@@ -107,8 +133,9 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "build_time_s": result.build_time_s,
         "max_dynamics_defect": result.max_defect,
         "speed_m_s": settings.speed,
-        "half_cycle_duration_s": traj.duration,
-        "nodes": settings.nodes,
+        "cycle": problem.cycle,
+        "half_cycle_duration_s": traj.duration / problem.half_cycles,  # a full cycle: half its duration
+        "nodes": settings.nodes,  # per half cycle: a full cycle has 2 * nodes intervals
         "scheme": settings.scheme,
         "problem": problem.describe(),
         "guess": guess_description,
@@ -141,8 +168,10 @@ def track(
     lo, hi = s.duration_bounds
     duration = min(max(w.cycle_duration / 2.0, lo), hi)
     description = f"{w.source} mean kinematics"
+    cycle = solve_cycle(model, s)
+    span = 2 if cycle == "full" else 1  # the data cover the whole cycle; a half cycle takes 0-50 %
     with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
-        guess = data_guess(model, s.nodes, s.speed, duration, w)
+        guess = data_guess(model, span * s.nodes, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()
         return solve_gait(model, tracking_cost(w, s.tracking_effort_weight), s, guess, progress=progress, label="track ", guess_description=description, kind="track")
 
@@ -155,7 +184,8 @@ def cache_dir() -> Path:
 def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
     """The tracking solution for this model, mesh and scheme, computed once and cached."""
     # the package version is part of the key: a solver change makes another tracking solution
-    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}"
+    full = "-full" if solve_cycle(model, settings) == "full" else ""  # half-cycle keys as before full cycles existed
+    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}{full}"
     try:
         sol = load_solution(folder, model)
         if sol.converged:

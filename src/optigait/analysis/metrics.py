@@ -13,6 +13,14 @@ CONTACT_THRESHOLD_BW = 0.02  # a foot is in stance while its vertical GRF exceed
 FOOT_FLAT_BW = 0.005  # foot-flat: the most anterior sole element carries more than this
 PATTERN_SHARE = 0.8  # heel-first (toe-first): the rear (front) half of the sole carries this share at contact
 AROUND_CONTACT_PCT = 10.0  # window for the tibialis anterior activation, % of the cycle either side of contact
+SIDES = ("r", "l")
+SIDE_MEASURES = (
+    "step_length_m", "step_time_s", "stance_fraction", "peak_vertical_grf_bw",
+    "peak_hip_moment_nm", "peak_knee_moment_nm", "peak_ankle_moment_nm",
+)
+# an asymmetry index below this [%] is rounding (a half cycle's unfolded legs agree to ~1e-13 relative);
+# a solve's tolerance leaves ~1e-9 relative, which is kept
+ASYMMETRY_RESOLUTION_PCT = 1e-9
 
 
 @dataclass(frozen=True)
@@ -36,6 +44,9 @@ class GaitMetrics:
     speed_m_s: float
     stride_length_m: float
     cost_of_transport_j_per_kg_m: float  # net muscle metabolic energy / (body mass * distance), cost_of_transport()
+    cycle: str  # what was solved: "half" (the legs mirror each other) or "full"
+    per_side: dict  # "r", "l" -> SIDE_MEASURES (side_measures())
+    asymmetry_index_pct: dict  # measure -> symmetry index 2|R - L| / (|R| + |L|) * 100 (asymmetry_indices())
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -79,9 +90,11 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
     knee_early = knee_stance[: max(1, knee_stance.size // 2)]
     vasti = [n for n in full.state_names if n.startswith("a_vasti")]
     a_vasti = max(float(np.max(full.column(n))) for n in vasti)
-    duration = sol.duration
-    advance = sol.advance
+    # the half cycle's duration and advance, whichever cycle was solved
+    duration = sol.duration / sol.half_cycles
+    advance = sol.advance / sol.half_cycles
     contact = _contact_measures(model, full, run, peaks)
+    sides = side_measures(model, full)
     lean = -np.degrees(full.column("trunk_angle")[:-1])
     return GaitMetrics(
         stance_fraction=stance_fraction,
@@ -99,7 +112,52 @@ def gait_metrics(model: Model, sol: Solution) -> GaitMetrics:
         speed_m_s=advance / duration,
         stride_length_m=2.0 * advance,
         cost_of_transport_j_per_kg_m=cost_of_transport(model, sol),
+        cycle=sol.cycle,
+        per_side=sides,
+        asymmetry_index_pct=asymmetry_indices(sides),
     )
+
+
+def side_measures(model: Model, full: Solution) -> dict[str, dict[str, float]]:
+    """Each leg's measures over the full cycle (``full``: 2N + 1 rows, both ends): stance
+    fraction, peak vertical GRF [BW], peak |joint moment| of hip, knee, ankle [N m] (muscles,
+    passive structures and devices), and its step: from the other foot's initial contact to
+    this one's (step time, at the mesh's resolution) and how far this heel is ahead of the
+    other then (step length). NaN for a leg without stance."""
+    bw, n = model.params.body_weight, full.intervals
+    dt = full.duration / n
+    moments = np.asarray(model.joint_moments.map(n)(full.states[:-1].T)[0]).T  # (n, joints)
+    out, contact = {}, {}
+    for side in SIDES:
+        fy = full.column(f"grf_y_{side}")[:-1] / bw
+        run = _stance_run(fy > CONTACT_THRESHOLD_BW)
+        contact[side] = int(run[0]) if run.size else None
+        peaks = {f"peak_{j}_moment_nm": float(np.max(np.abs(moments[:, model.joint_names.index(f"{j}_{side}")]))) for j in ("hip", "knee", "ankle")}
+        out[side] = {"stance_fraction": float(np.mean(fy > CONTACT_THRESHOLD_BW)), "peak_vertical_grf_bw": float(np.max(fy)), **peaks}
+    for side, other in zip(SIDES, SIDES[::-1]):
+        k, j = contact[side], contact[other]
+        if k is None or j is None:
+            out[side].update(step_length_m=float("nan"), step_time_s=float("nan"))
+            continue
+        kin = model.kinematics(q=full.states[k, : model.nq])
+        ahead = float(np.asarray(kin[f"heel_{side}"]).ravel()[0] - np.asarray(kin[f"heel_{other}"]).ravel()[0])
+        out[side].update(step_length_m=ahead, step_time_s=float(((k - j) % n) * dt))
+    return {side: {m: out[side][m] for m in SIDE_MEASURES} for side in SIDES}
+
+
+def asymmetry_index(right: float, left: float) -> float:
+    """The symmetry index of Robinson et al. (1987), 2 |R - L| / (|R| + |L|) * 100 %: 0 for
+    equal legs, 200 % when one leg has all of it; 0 when both are 0. Magnitudes in the
+    denominator, so that a signed measure cannot make it infinite."""
+    total = abs(right) + abs(left)
+    if not np.isfinite(total):
+        return float("nan")
+    si = 200.0 * abs(right - left) / total if total > 0 else 0.0
+    return 0.0 if si < ASYMMETRY_RESOLUTION_PCT else float(si)
+
+
+def asymmetry_indices(sides: dict[str, dict[str, float]]) -> dict[str, float]:
+    return {m: asymmetry_index(sides["r"][m], sides["l"][m]) for m in SIDE_MEASURES}
 
 
 def cost_of_transport(model: Model, sol: Solution) -> float:
@@ -159,6 +217,15 @@ def _contact_measures(model: Model, full: Solution, run: np.ndarray, peaks: list
         "impact_peak_time_ms": 1000.0 * (peaks[0] - 1) * dt if peaks else float("nan"),
         "peak_tibialis_ant_activation_at_contact": float(np.max(around)),
     }
+
+
+def boundary_violation(model: Model, sol: Solution) -> float:
+    """The boundary the solution's cycle obeys, recomputed from the saved states: symmetry
+    for a half cycle, periodicity (x(T) = x(0) + [speed T, 0, ...]) for a full one."""
+    if sol.cycle != "full":
+        return symmetry_violation(model, sol)
+    later = model.cycle_later(sol.states[0], sol.meta["speed_m_s"] * sol.duration)
+    return float(np.max(np.abs(sol.states[-1] - later)))
 
 
 def symmetry_violation(model: Model, sol: Solution) -> float:

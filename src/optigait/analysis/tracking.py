@@ -13,7 +13,7 @@ from ..results import Solution
 def tracking_z_scores(model: Model, sol: Solution) -> dict[str, np.ndarray]:
     """(simulated - Winter mean) / Winter SD at every node, per tracked signal."""
     term = Tracking()
-    ref = term.parameters(sol.time / sol.duration)
+    ref = term.parameters(sol.half_cycles * (sol.time - sol.time[0]) / sol.duration)  # time in half cycles, as the problem
     n = len(term.signals)
     index = [TRACKED.index(s) for s in term.signals]
     sim = np.array([np.asarray(simulated_signals(model, x)).ravel()[index] for x in sol.states])

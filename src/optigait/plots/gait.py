@@ -67,7 +67,7 @@ def _status_panel(ax, model: Model, solutions: dict[str, Solution]) -> None:
         state = "converged" if m.get("converged") else "NOT CONVERGED"
         lines.append(
             f"{name}: {state} ({m.get('status')}), objective {m.get('objective', float('nan')):.4g}, "
-            f"{m.get('iterations')} it, T/2 = {sol.duration:.3f} s, {m.get('speed_m_s')} m/s"
+            f"{m.get('iterations')} it, T/2 = {sol.duration / sol.half_cycles:.3f} s, {m.get('speed_m_s')} m/s"
         )
         try:
             g = gait_metrics(model, sol)

@@ -15,20 +15,23 @@ PENETRATION_GUESS = 0.008  # m, about what ten elements need to carry body weigh
 
 
 def data_guess(
-    model: Model, intervals: int, speed: float, duration: float, data: GaitData | None = None, activation: float = 0.05
+    model: Model, intervals: int, speed: float, duration: float, data: GaitData | None = None, activation: float = 0.05,
+    cycle: str = "half",
 ) -> Trajectory:
-    """States on the intervals + 1 nodes of the half cycle from the data's (default:
-    Winter's) mean joint angles: trunk upright, hip height such that the lowest sole element
-    is PENETRATION_GUESS deep, velocities by periodic central differences, CE lengths in
-    isometric balance at ``activation``; controls equal to that activation."""
+    """States on the intervals + 1 nodes of the half cycle (``cycle="full"``: of the whole
+    cycle, ``duration`` then being its duration) from the data's (default: Winter's) mean joint
+    angles: trunk upright, hip height such that the lowest sole element is PENETRATION_GUESS
+    deep, velocities by periodic central differences, CE lengths in isometric balance at
+    ``activation``; controls equal to that activation."""
     w = data if data is not None else winter_data()
     n = intervals
+    span = 2 if cycle == "full" else 1  # half cycles covered
     tau = np.linspace(0.0, 1.0, n + 1)
     q = np.zeros((n + 1, model.nq))
     q[:, model.state_index("trunk_x")] = speed * duration * tau
     for side in ("r", "l"):
         for j in ("hip", "knee", "ankle"):
-            q[:, model.state_index(f"{j}_{side}")] = w.at(f"{j}_{side}", 50.0 * tau)
+            q[:, model.state_index(f"{j}_{side}")] = w.at(f"{j}_{side}", 50.0 * span * tau)
     height = model.state_index("trunk_y")
     for k in range(n + 1):
         kin = model.kinematics(q=q[k])
@@ -36,12 +39,13 @@ def data_guess(
         q[k, height] = -lowest - PENETRATION_GUESS
     # periodic central differences over the full cycle implied by symmetry: the node before
     # the first is the last but one half a cycle earlier, the one after the last the second
-    # half a cycle later
+    # half a cycle later (over a full cycle: a whole cycle earlier and later)
+    later = model.cycle_later if cycle == "full" else model.half_cycle_later
     h = duration / n
     qd = np.zeros_like(q)
     for k in range(n + 1):
-        prev = q[k - 1] if k > 0 else model.half_cycle_later(q[n - 1], -speed * duration)
-        nxt = q[k + 1] if k < n else model.half_cycle_later(q[1], speed * duration)
+        prev = q[k - 1] if k > 0 else later(q[n - 1], -speed * duration)
+        nxt = q[k + 1] if k < n else later(q[1], speed * duration)
         qd[k] = (nxt - prev) / (2 * h)
     iso = IsometricSolver(model)
     lce = np.array([iso.lce(q[k], activation) for k in range(n + 1)])
@@ -52,7 +56,7 @@ def data_guess(
 
 
 def resample(traj: Trajectory, intervals: int) -> Trajectory:
-    """The same half cycle on another number of intervals (linear in normalized time)."""
+    """The same half (or full) cycle on another number of intervals (linear in normalized time)."""
     old = traj.x.shape[0] - 1
     if old == intervals:
         return traj

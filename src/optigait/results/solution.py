@@ -1,4 +1,5 @@
-"""A solved gait: the half cycle on N + 1 nodes with both ends, plus metadata.
+"""A solved gait: the half cycle on N + 1 nodes with both ends (a full-cycle solve: the whole
+cycle on 2N + 1 nodes, ``cycle`` "full"), plus metadata.
 
 Files (a result folder):
   trajectory.csv  one row per node: time, states, controls, ground reaction forces
@@ -58,6 +59,15 @@ class Solution:
         return self.intervals
 
     @property
+    def cycle(self) -> str:
+        """"half" or "full": what the rows cover (folders from before full-cycle solves: half)."""
+        return self.meta.get("cycle", "half")
+
+    @property
+    def half_cycles(self) -> int:
+        return 2 if self.cycle == "full" else 1
+
+    @property
     def duration(self) -> float:
         return float(self.time[-1] - self.time[0])
 
@@ -79,7 +89,10 @@ class Solution:
     # ------------------------------------------------------------------ full cycle
     def full_cycle(self, model: Model) -> "Solution":
         """The whole gait cycle (2N + 1 nodes) from the half cycle by bilateral symmetry:
-        the second half is the mirror image of the first, advanced by speed * T."""
+        the second half is the mirror image of the first, advanced by speed * T. A full-cycle
+        solution is its own full cycle (returned as it is)."""
+        if self.cycle == "full":
+            return self
         return Solution(
             np.concatenate([self.time, self.time[1:] + self.duration]),
             np.vstack([self.states, model.half_cycle_later(self.states[1:], self.advance)]),
@@ -87,7 +100,21 @@ class Solution:
             np.vstack([self.grf, self.grf[1:][:, [GRF_COLUMNS.index(_other_grf(c)) for c in GRF_COLUMNS]]]),
             self.state_names,
             self.control_names,
-            dict(self.meta, full_cycle=True),
+            dict(self.meta, full_cycle=True, cycle="full"),
+        )
+
+    def first_half(self) -> "Solution":
+        """The first half of a full cycle (N + 1 of its 2N + 1 rows), as a half-cycle solution;
+        only a starting point where the legs differ: its ends are not mirror images then."""
+        if self.cycle != "full":
+            return self
+        n = self.intervals // 2
+        if 2 * n != self.intervals:
+            raise SolutionError(f"first_half: {self.intervals} intervals is not an even number")
+        rows = slice(0, n + 1)
+        return Solution(
+            self.time[rows], self.states[rows], self.controls[rows], self.grf[rows], self.state_names, self.control_names,
+            dict(self.meta, cycle="half"),
         )
 
     # ------------------------------------------------------------------ files
@@ -133,15 +160,21 @@ def _jsonable(obj):
 
 def _check_node_count(folder: Path, meta: dict, rows: int) -> None:
     """A truncated or padded trajectory.csv still parses; the node count in solution.json
-    tells (N intervals, N + 1 rows; older folders without it are taken as they are)."""
+    tells (N intervals per half cycle: N + 1 rows, 2N + 1 for a full cycle; older folders
+    without it are taken as they are)."""
+    cycle = meta.get("cycle", "half")
+    if cycle not in ("half", "full"):
+        raise SolutionError(f"result folder '{folder}': {META_FILE} cycle: must be half or full, got {cycle!r}")
     if "nodes" not in meta:
         return
     nodes = meta["nodes"]
     if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 1:
         raise SolutionError(f"result folder '{folder}': {META_FILE} nodes: must be a whole number >= 1, got {nodes!r}")
-    if rows != nodes + 1:
+    intervals = nodes * (2 if cycle == "full" else 1)
+    if rows != intervals + 1:
+        per = " per half cycle, full cycle" if cycle == "full" else ""
         raise SolutionError(
-            f"result folder '{folder}': {TRAJECTORY_FILE} has {rows} rows, {META_FILE} says {nodes} intervals ({nodes + 1} rows)"
+            f"result folder '{folder}': {TRAJECTORY_FILE} has {rows} rows, {META_FILE} says {nodes} intervals{per} ({intervals + 1} rows)"
         )
 
 
