@@ -28,11 +28,10 @@ def _variant(args: argparse.Namespace):
         raise UsageError(str(exc)) from None
 
 
-def _load_model(args: argparse.Namespace, symmetric: bool = True):
+def _load_model(args: argparse.Namespace):
     """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied;
-    ``symmetric``: refuse one-sided changes (every gait solve is over a half cycle)."""
+    one-sided changes are fine (a solve of such a model covers the full cycle, ``_cycle``)."""
     from .model import Model, ParameterError, load_parameters
-    from .model.variants import require_symmetric
 
     variant = _variant(args)
     try:
@@ -41,11 +40,22 @@ def _load_model(args: argparse.Namespace, symmetric: bool = True):
         raise UsageError(f"--params: {exc}") from None
     try:
         params = variant.apply(base)
-        if symmetric:
-            require_symmetric(params, variant)
     except ParameterError as exc:
         raise UsageError(str(exc)) from None
     return Model(params)
+
+
+def _cycle(args: argparse.Namespace, model, settings) -> str:
+    """The cycle a solve covers (--cycle, auto: full when the legs differ); --cycle half for a
+    model whose legs differ is refused, naming the one-sided --set entries."""
+    from .model.variants import one_sided_entries
+    from .problem.gait import choose_cycle
+    from .settings import SettingsError
+
+    try:
+        return choose_cycle(model.params, settings.cycle, one_sided_entries(_variant(args)))
+    except SettingsError as exc:
+        raise UsageError(exc.worded("cli")) from None
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -57,7 +67,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.stick import save_standing_figure
 
     out = _out_folder(args.out)
-    model = _load_model(args, symmetric=False)
+    model = _load_model(args)
     print(model.summary())
     variant = _variant(args)
     if variant.overrides:
@@ -170,7 +180,7 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
     state = "converged" if m["converged"] else "NOT CONVERGED"
     summary = (
         f"{m['kind']} {state}: {m['status']}; objective {m['objective']:.6g}; {m['iterations']} iterations; "
-        f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s); half cycle {m['half_cycle_duration_s']:.3f} s "
+        f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s); {_cycle_words(m)} "
         f"at {m['speed_m_s']} m/s"
     )
     print(summary, file=sys.stderr if args.json else sys.stdout)
@@ -181,6 +191,12 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
     return 0 if m["converged"] else 1
 
 
+def _cycle_words(meta: dict) -> str:
+    if meta.get("cycle") == "full":
+        return f"full cycle {2 * meta['half_cycle_duration_s']:.3f} s"
+    return f"half cycle {meta['half_cycle_duration_s']:.3f} s"
+
+
 def cmd_track(args: argparse.Namespace) -> int:
     """Track Winter's normative data, or the user's own with --data; the result of tracking
     Winter's data is the default guess for predictions."""
@@ -189,6 +205,7 @@ def cmd_track(args: argparse.Namespace) -> int:
     out = _out_folder(args.out)
     model = _load_model(args)
     settings = _settings(args)
+    _cycle(args, model, settings)
     speed = args.speed if "speed" in args.given else None
     data = _gait_data(args, model, speed) if args.data else None
     if args.data is None and (args.map or args.cycle_duration is not None):
@@ -210,7 +227,7 @@ def _gait_data(args: argparse.Namespace, model, speed: float | None):
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
-    from .pipeline import cache_dir, cached_tracking, guess_from_solution, solve_gait
+    from .pipeline import cache_dir, cached_tracking, guess_from_solution, guess_note, solve_gait
 
     from .problem.costs import CostError
     from .problem.gait import check_max_grf
@@ -220,6 +237,7 @@ def cmd_predict(args: argparse.Namespace) -> int:
         _out_folder(cache_dir(), "OPTIGAIT_CACHE (the tracking cache)")
     model = _load_model(args)
     settings = _settings(args)
+    cycle = _cycle(args, model, settings)
     costs = _costs(args)
     try:
         check_max_grf(args.max_grf)
@@ -235,7 +253,8 @@ def cmd_predict(args: argparse.Namespace) -> int:
     else:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
         description = f"tracking solution (cache {folder})"
-    guess = guess_from_solution(guess_sol, settings)
+    description += guess_note(guess_sol, cycle)
+    guess = guess_from_solution(guess_sol, settings, model)
     sol = solve_gait(
         model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description,
         max_vertical_grf_bw=args.max_grf,
@@ -278,7 +297,8 @@ def cmd_export(args: argparse.Namespace) -> int:
     files = [write_kinematics_mot(model, sol, folder / "kinematics.mot"), write_grf_mot(model, sol, folder / "grf.mot")]
     if args.osim:
         speed = sol.meta.get("speed_m_s", sol.advance / sol.duration)
-        files += [write_osim(model, folder / "gait2d.osim", speed, 2 * sol.duration), write_external_loads(folder / "gait2d_external_loads.xml")]
+        cycle_duration = sol.full_cycle(model).duration
+        files += [write_osim(model, folder / "gait2d.osim", speed, cycle_duration), write_external_loads(folder / "gait2d_external_loads.xml")]
     for f in files:
         print(f"wrote {f}")
     return 0

@@ -253,17 +253,10 @@ def _one_sided(o: Override) -> bool:
     return parts[0] == "devices" or (len(parts) == 3 and parts[1].endswith(("_r", "_l")))
 
 
-def require_symmetric(params: Parameters, variant: Variant) -> None:
-    """Half-cycle solves mirror one leg onto the other: refuse a model whose legs differ
-    (one leg's muscles, segments, joints or devices), naming the entries that made it so."""
-    differ = asymmetries(params)
-    if differ:
-        entries = [o.path for o in variant.overrides if _one_sided(o)]
-        raise ParameterError(
-            f"--set {', '.join(entries) or differ[0]}: the legs differ ({', '.join(differ)}), but a half-cycle solve "
-            "mirrors one leg onto the other; change both legs (muscles.<group>.<field>, segments.<segment>.<field>, "
-            "a device on each side) or use `optigait model` (full-cycle solves are not built yet)"
-        )
+def one_sided_entries(variant: Variant) -> tuple[str, ...]:
+    """The variant's paths that change one leg only (one leg's muscles, segments, joints, or a
+    device), to name when a half-cycle solve is refused (problem.gait.choose_cycle)."""
+    return tuple(o.path for o in variant.overrides if _one_sided(o))
 
 
 def validate_named(params: Parameters, overrides: tuple[Override, ...]) -> None:

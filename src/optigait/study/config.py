@@ -6,6 +6,7 @@
     tolerance = 1e-6
     max_iterations = 3000
     tracking_effort_weight = 30.0
+    cycle = "auto"         # half, full; auto: full for a variant whose legs differ
     first = "J2"           # solved from the tracking solution first
     costs = ["J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8"]   # also "metabolic" and [[custom]] names
     guesses = ["tracking", "J2"]   # every other cost starts from each of these
@@ -30,7 +31,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from ..model import Model, ParameterError, load_parameters
-from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
+from ..model.variants import BASELINE, Variant, one_sided_entries, variant_from_dict
+from ..problem.gait import choose_cycle
 from ..problem.costs import COST_FAMILY, METABOLIC, CostError, Effort, custom_cost, named_cost
 from ..settings import FIELDS, Settings, SettingsError
 
@@ -92,10 +94,13 @@ class StudyConfig:
         for i, name in enumerate(names):
             if name == BASELINE or name in names[:i]:
                 raise StudyConfigError(f"variants[{i}].name: {name!r} is taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
+            v = self.variants[i]
             try:
-                require_symmetric(self.variants[i].apply(load_parameters()), self.variants[i])
+                choose_cycle(v.apply(load_parameters()), self.solve.cycle, one_sided_entries(v))
             except ParameterError as exc:
                 raise StudyConfigError(f"variants[{i}] ({name}): {str(exc).removeprefix('--set ')}") from None
+            except SettingsError as exc:  # cycle = "half" with one leg changed
+                raise StudyConfigError(f"variants[{i}] ({name}): {exc.worded('study')}") from None
 
     @property
     def variant_names(self) -> tuple[str, ...]:

@@ -87,7 +87,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
     from ..analysis.metrics import metrics_or_error
-    from ..pipeline import guess_from_solution, solve_gait, track
+    from ..pipeline import guess_from_solution, guess_note, solve_cycle, solve_gait, track
     from .config import config_from_dict
 
     config = config_from_dict(config_dict)
@@ -110,9 +110,9 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
                 model,
                 [config.cost(task.cost)],
                 settings,
-                guess_from_solution(guess, settings),
+                guess_from_solution(guess, settings, model),
                 progress=None,
-                guess_description=f"study task {task.guess}",
+                guess_description=f"study task {task.guess}" + guess_note(guess, solve_cycle(model, settings)),
             )
             sol.meta["guess_converged"] = guess.converged
         sol.meta["variant"] = config.variant(task.variant).to_dict()

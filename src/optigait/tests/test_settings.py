@@ -17,6 +17,7 @@ BAD = {
     "tolerance": ("2", 2.0),
     "max_iterations": ("0", 0),
     "tracking_effort_weight": ("-1", -1.0),
+    "cycle": ("quarter", "quarter"),
 }
 
 

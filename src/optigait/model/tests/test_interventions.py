@@ -14,8 +14,10 @@ from optigait.model import Model, ParameterError, load_parameters
 from optigait.model.gait2d import ModelOptions
 from optigait.model.interventions import scale_body
 from optigait.model.statics import IsometricSolver, standing_measures, standing_posture
-from optigait.model.variants import Variant, load_variant, parse_assignment, require_symmetric, variant_from_dict
+from optigait.model.variants import Variant, load_variant, one_sided_entries, parse_assignment, variant_from_dict
 from optigait.problem.bounds import control_bounds, state_bounds
+from optigait.problem.gait import choose_cycle
+from optigait.settings import SettingsError
 
 from .states import random_state
 
@@ -119,7 +121,7 @@ def test_a_paralysed_muscle_keeps_its_passive_force_and_cannot_be_excited():
     x[par.slices()["a"]] = 0.0
     assert np.all(np.asarray(par.muscle_forces(x)).ravel()[soleus] > 10.0)
     assert np.all(np.asarray(rem.muscle_forces(x)).ravel()[soleus] == 0.0)
-    require_symmetric(par.params, variant("muscles.soleus.paralysed=true"))  # both legs: a half cycle is fine
+    assert choose_cycle(par.params, "half") == choose_cycle(par.params) == "half"  # both legs: a half cycle is fine
     assert variant("muscles.soleus.paralysed=true", "muscles.soleus.paralysed=false").apply(BASE).digest() == BASE.digest()
 
 
@@ -139,13 +141,15 @@ def test_one_legs_segment_and_joint_and_later_shared_changes():
     ("segments.foot_l.mass=0.8kg",),
     ("joints.knee_r.phi_min=-40deg",),
 ])
-def test_one_sided_interventions_are_refused_for_half_cycle_solves(assignments):
+def test_one_sided_interventions_get_a_full_cycle_and_refuse_a_half_one(assignments):
     v = variant(*assignments)
-    with pytest.raises(ParameterError, match="legs differ") as info:
-        require_symmetric(v.apply(BASE), v)
-    assert assignments[0].split("=")[0] in str(info.value)
+    assert choose_cycle(v.apply(BASE)) == choose_cycle(v.apply(BASE), "full") == "full"
+    with pytest.raises(SettingsError, match="legs differ") as info:
+        choose_cycle(v.apply(BASE), "half", one_sided_entries(v))
+    assert assignments[0].split("=")[0] in str(info.value) and info.value.worded("cli").startswith("--cycle: half: ")
     both = variant(*assignments, *(a.replace("_r.", "_l.") if "_r." in a else a.replace("_l.", "_r.") for a in assignments))
-    require_symmetric(both.apply(BASE), both)
+    assert choose_cycle(both.apply(BASE), "half") == choose_cycle(both.apply(BASE)) == "half"
+    assert choose_cycle(both.apply(BASE), "full") == "full"  # any model may be solved over the full cycle
 
 
 def test_body_scaling_scales_masses_lengths_inertias_and_fmax():
@@ -207,13 +211,14 @@ def test_cli_bad_interventions_are_one_line_exit_2_and_write_nothing(tmp_path, e
     assert not out.exists() and not (tmp_path / "cache").exists()
 
 
-def test_cli_refuses_a_one_sided_device_for_a_half_cycle_solve(tmp_path):
+@pytest.mark.parametrize("command", ["predict", "track"])
+def test_cli_refuses_a_one_sided_device_for_a_half_cycle_solve(tmp_path, command):
     out = tmp_path / "p"
     r = subprocess.run(
-        [sys.executable, "-m", "optigait", "predict", "--variant", str(EXAMPLES / "afo-right.toml"), "--out", str(out)],
+        [sys.executable, "-m", "optigait", command, "--cycle", "half", "--variant", str(EXAMPLES / "afo-right.toml"), "--out", str(out)],
         capture_output=True, text=True, env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")),
     )
-    assert r.returncode == 2 and "devices.afo_r" in r.stderr and "legs differ" in r.stderr, r.stderr
+    assert r.returncode == 2 and "--cycle: half" in r.stderr and "devices.afo_r" in r.stderr and "legs differ" in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not out.exists() and not (tmp_path / "cache").exists()
 
 

@@ -161,9 +161,10 @@ def test_cli_bad_override_is_one_line_exit_2_and_writes_nothing(tmp_path):
 
 def test_one_sided_changes_are_refused_for_half_cycle_solves_but_not_for_the_model(tmp_path):
     env = dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache"))
-    r = subprocess.run([sys.executable, "-m", "optigait", "predict", "--set", "muscles.vasti_r.f_max=x0.5", "--out", str(tmp_path / "p")],
-                       capture_output=True, text=True, env=env)
+    r = subprocess.run([sys.executable, "-m", "optigait", "predict", "--cycle", "half", "--set", "muscles.vasti_r.f_max=x0.5",
+                        "--out", str(tmp_path / "p")], capture_output=True, text=True, env=env)
     assert r.returncode == 2 and "muscles.vasti_r.f_max" in r.stderr and "legs differ" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert r.stderr.startswith("optigait predict: error: --cycle: half: "), r.stderr
     assert not (tmp_path / "p").exists() and not (tmp_path / "cache").exists()
     r = subprocess.run([sys.executable, "-m", "optigait", "model", "--no-isometric", "--set", "muscles.vasti_r.f_max=x0.5",
                         "--out", str(tmp_path / "m")], capture_output=True, text=True, env=env)

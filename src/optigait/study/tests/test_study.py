@@ -134,6 +134,9 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
         ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
         ('[[variants]]\nname = "a"\n[variants.set]\n"joints.knee.phi_max" = "0"\n', "variants[0]: joints.knee.phi_max: give a unit"),
         ('[[variants]]\nname = "a"\nset = 3\n', "variants[0].set"),
+        ('cycle = "half"\n[[variants]]\nname = "a"\n[variants.set]\n"muscles.vasti_r.f_max" = "x0.5"\n',
+         "variants[0] (a): cycle: half: the legs differ (muscles.vasti_r.f_max)"),
+        ('cycle = "quarter"\n', "cycle: unknown cycle 'quarter' (allowed: auto, half, full)"),
     ],
 )
 def test_bad_study_files(tmp_path, text, words):
