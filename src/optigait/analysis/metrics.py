@@ -122,8 +122,9 @@ def side_measures(model: Model, full: Solution) -> dict[str, dict[str, float]]:
     """Each leg's measures over the full cycle (``full``: 2N + 1 rows, both ends): stance
     fraction, peak vertical GRF [BW], peak |joint moment| of hip, knee, ankle [N m] (muscles,
     passive structures and devices), and its step: from the other foot's initial contact to
-    this one's (step time, at the mesh's resolution) and how far this heel is ahead of the
-    other then (step length). NaN for a leg without stance."""
+    this one's, the time (at the mesh's resolution) and the forward distance from where the
+    other heel was then to where this heel is (so the two steps add up to the stride). NaN
+    for a leg without stance."""
     bw, n = model.params.body_weight, full.intervals
     dt = full.duration / n
     moments = np.asarray(model.joint_moments.map(n)(full.states[:-1].T)[0]).T  # (n, joints)
@@ -139,9 +140,10 @@ def side_measures(model: Model, full: Solution) -> dict[str, dict[str, float]]:
         if k is None or j is None:
             out[side].update(step_length_m=float("nan"), step_time_s=float("nan"))
             continue
-        kin = model.kinematics(q=full.states[k, : model.nq])
-        ahead = float(np.asarray(kin[f"heel_{side}"]).ravel()[0] - np.asarray(kin[f"heel_{other}"]).ravel()[0])
-        out[side].update(step_length_m=ahead, step_time_s=float(((k - j) % n) * dt))
+        here = np.asarray(model.kinematics(q=full.states[k, : model.nq])[f"heel_{side}"]).ravel()[0]
+        # the other foot's contact after this one's in the rows was a cycle earlier in time
+        there = np.asarray(model.kinematics(q=full.states[j, : model.nq])[f"heel_{other}"]).ravel()[0] - (full.advance if j > k else 0.0)
+        out[side].update(step_length_m=float(here - there), step_time_s=float(((k - j) % n) * dt))
     return {side: {m: out[side][m] for m in SIDE_MEASURES} for side in SIDES}
 
 

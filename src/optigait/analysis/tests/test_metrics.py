@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from optigait.analysis.metrics import gait_metrics, speed_violation, symmetry_violation
+from optigait.results.solution import GRF_COLUMNS
 from optigait.results.tests.synthetic import half_cycle
 
 NODES = 50  # 100 samples over the full cycle: every chosen point lies on a sample
@@ -84,3 +85,29 @@ def test_the_stance_is_the_longest_contact_not_a_toe_brushing_the_ground_in_swin
     wrapped = np.array([True, True, False, True, False, False, False, False, True, True])  # stance over the cycle's end
     np.testing.assert_array_equal(_stance_run(wrapped), [8, 9, 0, 1])
     assert _stance_run(np.zeros(5, dtype=bool)).size == 0
+
+
+def test_the_symmetry_index():
+    from optigait.analysis.metrics import asymmetry_index
+
+    assert asymmetry_index(1.0, 1.0) == 0.0 and asymmetry_index(0.0, 0.0) == 0.0
+    assert asymmetry_index(1.0, 0.0) == pytest.approx(200.0) and asymmetry_index(3.0, 1.0) == pytest.approx(100.0)
+    assert asymmetry_index(-2.0, 2.0) == pytest.approx(200.0)  # magnitudes in the denominator
+    assert asymmetry_index(1.0, 1.0 + 1e-14) == 0.0  # rounding is not asymmetry
+
+
+def test_per_side_measures_of_a_half_cycle_agree_and_of_a_one_sided_full_cycle_differ(model):
+    half = _gait(model, heel_strike=0.3)
+    g = gait_metrics(model, half)
+    assert g.cycle == "half" and set(g.asymmetry_index_pct.values()) == {0.0}
+    for side in ("r", "l"):
+        s = g.per_side[side]
+        assert s["stance_fraction"] == pytest.approx(0.60) and s["peak_vertical_grf_bw"] == pytest.approx(1.2)
+        assert s["step_time_s"] == pytest.approx(DURATION)  # the left heel strikes half a cycle after the right
+    assert g.per_side["r"]["step_length_m"] + g.per_side["l"]["step_length_m"] == pytest.approx(g.stride_length_m)
+    full = half.full_cycle(model)
+    full.grf[:, GRF_COLUMNS.index("grf_y_l")] *= 0.5  # the left leg carries half as much
+    f = gait_metrics(model, full)
+    assert f.cycle == "full" and f.per_side["l"]["peak_vertical_grf_bw"] == pytest.approx(0.6)
+    assert f.asymmetry_index_pct["peak_vertical_grf_bw"] == pytest.approx(200 * 0.6 / 1.8)
+    assert f.stride_length_m == pytest.approx(g.stride_length_m) and f.half_cycle_duration_s == pytest.approx(DURATION)
