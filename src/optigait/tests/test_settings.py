@@ -73,6 +73,9 @@ def test_a_study_file_holds_the_same_keys_as_before():
     d = config_from_dict({"speed": 1, "nodes": 25}).to_dict()
     assert list(d)[:6] == ["speed", "nodes", "scheme", "tolerance", "max_iterations", "tracking_effort_weight"]
     assert d["speed"] == 1.0 and isinstance(d["speed"], float) and d["nodes"] == 25
+    # the cycle came later: at its default it is left out, so older study folders keep their digest
+    assert "cycle" not in d and config_from_dict({"cycle": "full"}).to_dict()["cycle"] == "full"
+    assert "cycle" not in Settings().recorded() and Settings(cycle="half").recorded()["cycle"] == "half"
 
 
 def test_whole_numbers_and_booleans():
