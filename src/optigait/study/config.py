@@ -19,6 +19,16 @@
     name = "knee-limit-0"  # beside the packaged model ("baseline", always included)
     [variants.set]
     "joints.knee.phi_max" = "0 deg"
+
+A speed sweep replaces the protocol by one chain of solves per cost over the speeds
+(``speeds.py``; ``speed``, ``first``, ``guesses`` and ``[[variants]]`` do not apply then):
+
+    speeds = "0.8:1.6:0.1"  # or [0.8, 0.9, 1.0]
+    costs = ["J2"]
+    [variant]               # optional: the model of the whole study, a variant file's table
+    name = "weak-vasti"
+    [variant.set]
+    "muscles.vasti.f_max" = "x0.5"
 """
 
 from __future__ import annotations
@@ -33,9 +43,12 @@ from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, require_symmetric, variant_from_dict
 from ..problem.costs import COST_FAMILY, METABOLIC, CostError, Effort, custom_cost, named_cost
 from ..settings import FIELDS, Settings, SettingsError
+from .speeds import SpeedsError, parse_speeds
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
-ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants")
+ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant")
+# keys a speed sweep does not use: every speed has its own speed, and its guess is its neighbour's solution
+NOT_WITH_SPEEDS = ("speed", "first", "guesses", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
 
 
@@ -61,6 +74,8 @@ class StudyConfig:
     guesses: tuple[str, ...] = ("tracking", "J2")
     custom: tuple[CustomCost, ...] = field(default_factory=tuple)
     variants: tuple[Variant, ...] = field(default_factory=tuple)  # besides the baseline
+    speeds: tuple[float, ...] = ()  # a speed sweep when given (see speeds.py)
+    base: Variant = field(default_factory=Variant)  # the study's own model ("baseline"): the packaged one unless given
 
     def __post_init__(self):
         known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom}
@@ -81,13 +96,12 @@ class StudyConfig:
                 raise StudyConfigError(
                     f"costs: the family does not define {name!r} (allowed: {', '.join(sorted(known))}; add others under [[custom]])"
                 )
-        if self.first not in self.costs:
-            raise StudyConfigError(f"first: {self.first!r} must be one of costs ({', '.join(self.costs)})")
-        for g in self.guesses:
-            if g != "tracking" and g != self.first:
-                raise StudyConfigError(f"guesses: {g!r} is not allowed (allowed: 'tracking', {self.first!r})")
-        if not self.guesses:
-            raise StudyConfigError("guesses: at least one guess is needed")
+        if not self.speeds:
+            self._check_protocol()
+        try:
+            require_symmetric(self.base.apply(load_parameters()), self.base)
+        except ParameterError as exc:
+            raise StudyConfigError(f"variant ({self.base.name}): {str(exc).removeprefix('--set ')}") from None
         names = [v.name for v in self.variants]
         for i, name in enumerate(names):
             if name == BASELINE or name in names[:i]:
@@ -96,6 +110,15 @@ class StudyConfig:
                 require_symmetric(self.variants[i].apply(load_parameters()), self.variants[i])
             except ParameterError as exc:
                 raise StudyConfigError(f"variants[{i}] ({name}): {str(exc).removeprefix('--set ')}") from None
+
+    def _check_protocol(self) -> None:
+        if self.first not in self.costs:
+            raise StudyConfigError(f"first: {self.first!r} must be one of costs ({', '.join(self.costs)})")
+        for g in self.guesses:
+            if g != "tracking" and g != self.first:
+                raise StudyConfigError(f"guesses: {g!r} is not allowed (allowed: 'tracking', {self.first!r})")
+        if not self.guesses:
+            raise StudyConfigError("guesses: at least one guess is needed")
 
     @property
     def variant_names(self) -> tuple[str, ...]:
@@ -107,7 +130,7 @@ class StudyConfig:
             if v.name == name:
                 return v
         if name == BASELINE:
-            return Variant()
+            return self.base
         raise KeyError(name)
 
     def model(self, variant: str = BASELINE) -> Model:
@@ -130,6 +153,15 @@ class StudyConfig:
         d["guesses"] = list(self.guesses)
         d["custom"] = [asdict(c) for c in self.custom]
         d["variants"] = [v.to_dict() for v in self.variants]
+        # the keys a study of the paper's protocol and the packaged model had before sweeps and
+        # study-wide variants existed, so that its digest (and its resumable folders) stay
+        del d["speeds"], d["base"]
+        if self.base.overrides or self.base.name != BASELINE:
+            d["variant"] = self.base.to_dict()
+        if self.speeds:
+            d["speeds"] = list(self.speeds)
+            for key in NOT_WITH_SPEEDS:
+                d.pop(key)
         return d
 
     def digest(self) -> str:
@@ -193,5 +225,25 @@ def config_from_dict(doc: dict) -> StudyConfig:
         raise StudyConfigError(str(exc)) from None
     if "first" in kw and not isinstance(kw["first"], str):
         raise StudyConfigError(f"first: wrong type {type(kw['first']).__name__}")
+    _sweep_keys(kw)
     kw["solve"] = _settings({key: kw.pop(key) for key in list(kw) if key in SETTING_KEYS})
     return StudyConfig(**kw)
+
+
+def _sweep_keys(kw: dict) -> None:
+    """``speeds`` and ``variant`` of a study file, parsed in place; the keys a sweep does not use are refused."""
+    if "speeds" in kw:
+        try:
+            kw["speeds"] = parse_speeds(kw["speeds"])
+        except SpeedsError as exc:
+            raise StudyConfigError(f"speeds: {exc}") from None
+        for key in NOT_WITH_SPEEDS:
+            if key in kw and (key != "variants" or kw[key]):
+                raise StudyConfigError(f"{key}: not used with speeds (each speed is solved from its neighbour's solution)")
+    if "variant" in kw:
+        if kw.get("variants"):
+            raise StudyConfigError("variant: not with [[variants]] (a study runs one model, or the packaged one and its variants)")
+        try:
+            kw["base"] = variant_from_dict(kw.pop("variant"), "variant")
+        except ParameterError as exc:
+            raise StudyConfigError(str(exc)) from None

@@ -7,6 +7,7 @@ solves that were running, and a re-run skips everything finished with the same c
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import traceback
@@ -17,7 +18,9 @@ from ..atomic import atomic_folder
 from ..model.variants import BASELINE
 from ..results import SolutionError, load_solution
 from ..results.solution import META_FILE
+from ..settings import Settings
 from .config import StudyConfig
+from .speeds import continuation, speed_label
 
 SOLVES = "solves"
 VARIANTS = "variants"
@@ -32,15 +35,24 @@ class Task:
     guess: str | None  # id of the task whose solution is the initial guess
     depends: tuple[str, ...]
     variant: str = BASELINE
+    speed: float | None = None  # m/s, a speed sweep's task; None: the study's speed
 
     @property
     def key(self) -> str:
         """Unique over the whole study (task ids repeat across variants)."""
         return f"{self.variant}/{self.id}"
 
+    def record(self) -> dict:
+        """The task as solution.json and the digest hold it; without a speed unless it is a
+        sweep's, so that tasks made before sweeps existed keep their digest and record."""
+        task = asdict(self)
+        if self.speed is None:
+            del task["speed"]
+        return task
+
     def digest(self, config: StudyConfig, model_digest: str) -> str:
         spec = {
-            "task": asdict(self),
+            "task": self.record(),
             "settings": asdict(config.settings()),
             "cost": config.cost(self.cost).describe() if self.cost else "winter_tracking",
             "model": model_digest,
@@ -50,7 +62,10 @@ class Task:
 
 def plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
     """The paper's protocol in dependency order: tracking; the first cost from tracking;
-    every other cost from each guess (tracking, the first cost's solution)."""
+    every other cost from each guess (tracking, the first cost's solution). A speed sweep's
+    plan instead: ``sweep_plan``."""
+    if config.speeds:
+        return sweep_plan(config, variant)
     first = f"{config.first}-from-{TRACKING}"
     tasks = [Task(TRACKING, "track", None, None, (), variant), Task(first, "predict", config.first, TRACKING, (TRACKING,), variant)]
     for cost in config.costs:
@@ -60,6 +75,31 @@ def plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
             source = TRACKING if g == TRACKING else first
             tasks.append(Task(f"{cost}-from-{g}", "predict", cost, source, (source,), variant))
     return tasks
+
+
+def sweep_plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
+    """Tracking, then per cost a chain over the speeds in dependency order: the speed closest
+    to the tracking solution's from it, every other speed from its neighbour towards that one.
+    A neighbour's optimum is a closer start than the tracking solution, and following one
+    branch of optima keeps the curves against speed from jumping between local minima."""
+    from ..problem.winter import winter_data
+
+    tasks = [Task(TRACKING, "track", None, None, (), variant)]
+    for cost in config.costs:
+        for speed, neighbour in continuation(config.speeds, winter_data().speed):
+            guess = TRACKING if neighbour is None else speed_task_id(cost, neighbour)
+            tasks.append(Task(speed_task_id(cost, speed), "predict", cost, guess, (guess,), variant, speed))
+    return tasks
+
+
+def speed_task_id(cost: str, speed: float) -> str:
+    return f"{cost}-at-{speed_label(speed)}"
+
+
+def task_settings(config: StudyConfig, task: Task) -> Settings:
+    """The solve settings of one task: the study's, at the task's own speed in a sweep."""
+    settings = config.settings()
+    return settings if task.speed is None else dataclasses.replace(settings, speed=task.speed)
 
 
 def variant_folder(study: Path, config: StudyConfig, variant: str) -> Path:
@@ -97,27 +137,26 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     if done is not None:
         return dict(done, skipped=True)
     folder = task_folder(Path(study), task.id)
-    settings = config.settings()
+    settings = task_settings(config, task)
     try:
         if task.kind == "track":
             sol = track(model, settings, progress=None)
         else:
-            try:
-                guess = load_solution(task_folder(Path(study), task.guess), model)
-            except SolutionError as exc:
-                raise RuntimeError(f"guess {task.guess} has no solution: {exc}") from None
+            guess, guess_id = _guess(Path(study), task, model)
             sol = solve_gait(
                 model,
                 [config.cost(task.cost)],
                 settings,
                 guess_from_solution(guess, settings),
                 progress=None,
-                guess_description=f"study task {task.guess}",
+                guess_description=f"study task {guess_id}" + ("" if guess_id == task.guess else f" ({task.guess} did not converge)"),
             )
             sol.meta["guess_converged"] = guess.converged
+            if task.speed is not None:
+                sol.meta["guess_task"] = guess_id
         sol.meta["variant"] = config.variant(task.variant).to_dict()
         sol.meta["metrics"] = metrics_or_error(model, sol)
-        sol.meta["task"] = dict(asdict(task), digest=digest)
+        sol.meta["task"] = dict(task.record(), digest=digest)
         sol.save(folder)
         return dict(sol.meta, skipped=False)
     except Exception as exc:  # a failed solve is a result too: recorded, never chosen
@@ -126,11 +165,29 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
             "converged": False,
             "objective": None,
             "iterations": None,
-            "task": dict(asdict(task), digest=digest),
+            "task": dict(task.record(), digest=digest),
             "traceback": traceback.format_exc(),
         }
         _write_failure(folder, meta)
         return dict(meta, skipped=False)
+
+
+def _guess(study: Path, task: Task, model):
+    """The solution a predictive task starts from, and its task id. A sweep's speed whose
+    neighbour did not converge starts from the tracking solution instead: a failed solve has
+    no trajectory, and a non-converged one may be far from any gait, while the tracking
+    solution is always a gait (and the chain goes on from this speed's own solution)."""
+    try:
+        guess = load_solution(task_folder(study, task.guess), model)
+        if task.speed is None or guess.converged or task.guess == TRACKING:
+            return guess, task.guess
+    except SolutionError as exc:
+        if task.speed is None or task.guess == TRACKING:
+            raise RuntimeError(f"guess {task.guess} has no solution: {exc}") from None
+    try:
+        return load_solution(task_folder(study, TRACKING), model), TRACKING
+    except SolutionError as exc:
+        raise RuntimeError(f"guess {TRACKING} has no solution: {exc}") from None
 
 
 def _write_failure(folder: Path, meta: dict) -> None:
