@@ -12,6 +12,7 @@ from pathlib import Path
 
 from . import __version__
 from .settings import FIELDS
+from .settings import default as default_setting
 
 
 class UsageError(Exception):
@@ -312,9 +313,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     import json
 
     from .study.config import StudyConfigError, config_from_dict, load_config
-    from .study.runner import STUDY_FILE, StudyError, run_study
-    from .study.summary import kept, read_rows
-    from .study.tasks import variant_folder
+    from .study.runner import STUDY_FILE
 
     if args.report_only:
         folder = Path(args.report_only)
@@ -329,6 +328,13 @@ def cmd_study(args: argparse.Namespace) -> int:
         config = load_config(args.config)
     except StudyConfigError as exc:
         raise UsageError(f"--config: {exc}") from None
+    return _run_study(folder, config, args)
+
+
+def _run_study(folder: Path, config, args: argparse.Namespace) -> int:
+    """Run (or resume) a checked study configuration on Dask, then write its report."""
+    from .study.runner import StudyError, run_study
+
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be >= 1, got {args.workers}")
     t0 = time.perf_counter()
@@ -338,22 +344,59 @@ def cmd_study(args: argparse.Namespace) -> int:
         raise UsageError(str(exc)) from None
     wall = time.perf_counter() - t0
     report = _study_report(folder, config, wall, command=_command_line(args))
-    missing = []
-    for name in config.variant_names:
-        rows = read_rows(variant_folder(folder, config, name), config, name)
-        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
-    summary = folder / ("variants.csv" if config.variants else "summary.csv")
-    print(f"study finished in {wall:.0f} s; summary {summary}; report {report}")
+    missing = _unsolved(folder, config)
+    summary = folder / ("speeds.csv" if config.speeds else "variants.csv" if config.variants else "summary.csv")
+    print(f"{'sweep' if config.speeds else 'study'} finished in {wall:.0f} s; summary {summary}; report {report}")
     if missing:
         print(f"no converged solution for: {', '.join(missing)}", file=sys.stderr)
         return 1
     return 0
 
 
+def _unsolved(folder: Path, config) -> list[str]:
+    """What has no converged solution: costs (of each variant), or a sweep's cost and speed."""
+    from .study.summary import kept, read_rows
+    from .study.sweep import speed_rows
+    from .study.tasks import variant_folder
+
+    if config.speeds:
+        return [f"{r['cost']} at {r['speed_m_s']:g} m/s" for r in speed_rows(folder, config) if not r["converged"]]
+    missing = []
+    for name in config.variant_names:
+        rows = read_rows(variant_folder(folder, config, name), config, name)
+        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
+    return missing
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Predict gait over a range of speeds: a study of one chain of solves per cost."""
+    from .study.config import StudyConfig, StudyConfigError
+    from .study.speeds import SpeedsError, parse_speeds
+
+    try:
+        speeds = parse_speeds(args.speeds)
+    except SpeedsError as exc:
+        raise UsageError(f"--speeds: {exc}") from None
+    folder = _out_folder(args.out)
+    settings = _settings(args)
+    variant = _variant(args)
+    costs = tuple(c.strip() for c in args.cost.split(","))
+    try:
+        config = StudyConfig(solve=settings, costs=costs, speeds=speeds, base=variant)
+    except StudyConfigError as exc:
+        # the config's words name its keys; on the command line they are options
+        text = str(exc)
+        raise UsageError(f"--cost: {text.removeprefix('costs: ')}" if text.startswith("costs:") else text.removeprefix("variant ")) from None
+    return _run_study(folder, config, args)
+
+
 def _study_report(folder: Path, config, wall: float | None = None, command: str | None = None) -> Path:
     from .study.report import build_report
     from .study.sensitivity import build_variant_report
+    from .study.sweep import build_sweep_report
 
+    if config.speeds:
+        return build_sweep_report(folder, config, wall_time_s=wall, command=command)
     if config.variants:
         return build_variant_report(folder, config, wall_time_s=wall, command=command)
     return build_report(folder, config, wall_time_s=wall, command=command)
@@ -372,8 +415,10 @@ class _Setting(argparse.Action):
         namespace.given = {**namespace.given, self.dest: option_string}
 
 
-def _add_model_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
+def _add_model_options(p: argparse.ArgumentParser, params: bool = True) -> None:
+    """``params``: offer ``--params`` (a study's workers rebuild the packaged model, so a sweep does not)."""
+    if params:
+        p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
     p.add_argument(
         "--variant", metavar="FILE",
         help="variant file [TOML: name, [set] table of parameter overrides, [devices.<name>] tables]; examples in studies/interventions/ (default: none)",
@@ -386,22 +431,42 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defaults: dict[str, str] | None = None) -> None:
-    """The solve settings (from their declaration, ``settings.FIELDS``) and the output options;
-    ``defaults``: a default in words instead of the declared one, by setting."""
+def _add_setting_options(p: argparse.ArgumentParser, defaults: dict[str, str] | None = None, skip: tuple[str, ...] = ()) -> None:
+    """One option per solve setting with a flag (``settings.FIELDS``), but those in ``skip``."""
     defaults = defaults or {}
     for f in FIELDS:
-        if f.flag:
+        if f.flag and f.name not in skip:
             p.add_argument(
                 f.flag, *f.flag_aliases, dest=f.name, type=f.kind, default=f.default, action=_Setting,
                 metavar="N" if f.kind is int else f.flag.lstrip("-").replace("-", "_").upper(), help=f.help(defaults.get(f.name)),
             )
+
+
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defaults: dict[str, str] | None = None) -> None:
+    """The solve settings (from their declaration, ``settings.FIELDS``) and the output options;
+    ``defaults``: a default in words instead of the declared one, by setting."""
+    _add_setting_options(p, defaults)
     _add_model_options(p)
     p.add_argument("--out", required=out_default is None, default=out_default, help="result folder (required)")
     p.add_argument("--quiet", action="store_true", help="no progress output (default: progress on standard error)")
     p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
     p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
     p.set_defaults(given={})
+
+
+def _add_sweep_parser(sub) -> None:
+    p = sub.add_parser("sweep", help="predict gait over a range of speeds on Dask (each speed from its neighbour's solution)")
+    p.add_argument(
+        "--speeds", required=True,
+        help="START:STOP:STEP [m/s], both ends included (0.8:1.6:0.1), or a list 0.8,1.0,1.2; each in (0, 5], at most 50 (required)",
+    )
+    p.add_argument("--cost", default="J2", help="cost, or costs separated by commas: J1..J8, metabolic (default %(default)s)")
+    _add_setting_options(p, skip=("speed",))  # every speed of the sweep is its own
+    _add_model_options(p, params=False)
+    p.add_argument("--out", required=True, help="sweep folder: solves/<cost>-at-<speed>/, speeds.csv, figures/, report.html (required)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    p.set_defaults(func=cmd_sweep, given={}, speed=default_setting("speed"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -441,6 +506,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="local workers (default: one per core)")
     p.add_argument("--report-only", metavar="DIR", help="rebuild figures and report of a study folder")
     p.set_defaults(func=cmd_study)
+
+    _add_sweep_parser(sub)
 
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),

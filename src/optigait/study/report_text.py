@@ -75,6 +75,8 @@ _SETTINGS = {
     "guesses": ("initial guesses of the other costs", ""),
     "custom": ("custom costs (Eq. 9)", ""),
     "variants": ("model variants besides the packaged model", ""),
+    "speeds": ("speeds of the sweep", "m/s"),
+    "variant": ("model of the study (a variant of the packaged model)", ""),
 }
 
 
