@@ -370,6 +370,8 @@ def _unsolved(folder: Path, config) -> list[str]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Predict gait over a range of speeds: a study of one chain of solves per cost."""
+    from .model import ParameterError, load_parameters
+    from .model.variants import require_symmetric
     from .study.config import StudyConfig, StudyConfigError
     from .study.speeds import SpeedsError, parse_speeds
 
@@ -380,13 +382,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     folder = _out_folder(args.out)
     settings = _settings(args)
     variant = _variant(args)
+    try:
+        require_symmetric(variant.apply(load_parameters()), variant)
+    except ParameterError as exc:
+        raise UsageError(str(exc)) from None
     costs = tuple(c.strip() for c in args.cost.split(","))
     try:
         config = StudyConfig(solve=settings, costs=costs, speeds=speeds, base=variant)
-    except StudyConfigError as exc:
-        # the config's words name its keys; on the command line they are options
-        text = str(exc)
-        raise UsageError(f"--cost: {text.removeprefix('costs: ')}" if text.startswith("costs:") else text.removeprefix("variant ")) from None
+    except StudyConfigError as exc:  # the costs are all that is left to check; the study file calls them costs
+        raise UsageError(f"--cost: {str(exc).removeprefix('costs: ')}") from None
     return _run_study(folder, config, args)
 
 
