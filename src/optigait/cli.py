@@ -156,7 +156,8 @@ def _creatable(parent: Path, target: Path, option: str) -> None:
         raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
-def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
+def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict | None = None) -> int:
+    """Metrics, figures (and ``extra_files``: name -> writer of that path) into the result folder, atomically."""
     from .analysis.metrics import metrics_or_error
     from .plots.gait import save_solution_figures
     from .results.solution import META_FILE
@@ -166,7 +167,7 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
     figures = {}
     if not args.no_figures:
         figures = {"figures": lambda p: (p.mkdir(), save_solution_figures(model, sol, p))}
-    sol.save(out, extra_files=figures)
+    sol.save(out, extra_files={**figures, **(extra_files or {})})
     m = sol.meta
     state = "converged" if m["converged"] else "NOT CONVERGED"
     summary = (
@@ -227,12 +228,12 @@ def cmd_predict(args: argparse.Namespace) -> int:
     except CostError as exc:
         raise UsageError(f"--{exc}") from None
     progress = None if args.quiet else sys.stderr
-    if args.guess:
-        # a solution of another variant is only a starting point: allowed, and recorded
-        guess_sol = _load_result(args.guess, model, "--guess", same_parameters=False)
-        description = f"result folder {args.guess}"
-        if guess_sol.meta.get("model", {}).get("digest") != model.params.digest():
-            description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {guess_sol.meta.get('model', {}).get('digest')})"
+    baseline = _baseline(args, model, costs[0].name)
+    if args.guess or baseline is not None:
+        # the baseline's optimum is the closest start for a changed model: the prediction then
+        # says how that gait adapts, not which other optimum the tracking guess leads to
+        guess_sol = baseline if not args.guess else _load_result(args.guess, model, "--guess", same_parameters=False)
+        description = _guess_words(args.guess or args.baseline, guess_sol, model, "result folder" if args.guess else "baseline")
     else:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
         description = f"tracking solution (cache {folder})"
@@ -241,7 +242,56 @@ def cmd_predict(args: argparse.Namespace) -> int:
         model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description,
         max_vertical_grf_bw=args.max_grf,
     )
-    return _finish(model, sol, out, args)
+    if baseline is None:
+        if _variant(args).overrides:
+            print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)",
+                  file=sys.stderr)
+        return _finish(model, sol, out, args)
+    files, lines = _comparison(model, sol, baseline, args)
+    code = _finish(model, sol, out, args, files)
+    print("\n".join(lines), file=sys.stderr if args.json else sys.stdout)
+    return code
+
+
+def _guess_words(folder: str, guess_sol, model, what: str) -> str:
+    """How solution.json describes a guess folder; a solution of another variant is only a
+    starting point: allowed, and recorded."""
+    description = f"{what} {folder}"
+    digest = guess_sol.meta.get("model", {}).get("digest")
+    if digest != model.params.digest():
+        description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {digest})"
+    return description
+
+
+def _baseline(args: argparse.Namespace, model, cost: str):
+    """The --baseline solution, checked before any work: a solution of the same cost (of
+    any model with the same states: it is what the prediction is compared with)."""
+    if not args.baseline:
+        return None
+    sol = _load_result(args.baseline, model, "--baseline", same_parameters=False)
+    costs = sol.meta.get("problem", {}).get("costs") or [{}]
+    if costs[0].get("name") not in (None, cost):
+        raise UsageError(f"--baseline: '{args.baseline}' was solved with cost {costs[0].get('name')}, this prediction uses {cost}")
+    return sol
+
+
+def _comparison(model, sol, baseline, args: argparse.Namespace) -> tuple[dict, list[str]]:
+    """comparison.csv (and .png/.pdf unless --no-figures) for the result folder, and the
+    lines to print: the variant's gait measures against the baseline's."""
+    from .analysis.compare import comparison_rows, main_lines, measures_of, solution_model, write_comparison_csv
+    from .plots.compare import comparison_figure
+
+    base_model = solution_model(baseline)
+    rows = comparison_rows(measures_of(baseline, base_model), measures_of(sol, model))
+    variant = _variant(args)
+    label = variant.name if variant.overrides else "prediction"
+    files = {"comparison.csv": lambda p: write_comparison_csv(p, rows)}
+    if not args.no_figures:
+        fig = comparison_figure([("baseline", base_model or model, baseline), (label, model, sol)])
+        files.update({f"comparison.{ext}": lambda p: fig.savefig(p, dpi=90) for ext in ("png", "pdf")})
+    head = f"compared with the baseline {args.baseline} (comparison.csv):"
+    note = [] if base_model is not None else ["note: the baseline's model could not be rebuilt; its measures are those saved in its solution.json"]
+    return files, [head, *note, *main_lines(rows, ("baseline", label))]
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -498,7 +548,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
     p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
     p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
-    p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
+    p.add_argument("--guess", help="result folder to start from (default: --baseline if given, else the cached tracking solution)")
+    p.add_argument(
+        "--baseline", metavar="DIR",
+        help="result folder of the unchanged model with the same cost: the default guess, and the prediction is compared with it "
+        "(comparison.csv, comparison.png/.pdf) (default: none, no comparison)",
+    )
     p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
     _add_solve_options(p, out_default=None)
     p.set_defaults(func=cmd_predict)
