@@ -508,6 +508,22 @@ def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defa
     p.set_defaults(given={})
 
 
+def _add_predict_parser(sub) -> None:
+    p = sub.add_parser("predict", help="predict gait from an optimality principle")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
+    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
+    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
+    p.add_argument("--guess", help="result folder to start from (default: --baseline if given, else the cached tracking solution)")
+    p.add_argument(
+        "--baseline", metavar="DIR",
+        help="result folder of the unchanged model with the same cost: the default guess, and the prediction is compared with it "
+        "(comparison.csv, comparison.png/.pdf) (default: none, no comparison)",
+    )
+    p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
+    _add_solve_options(p, out_default=None)
+    p.set_defaults(func=cmd_predict)
+
+
 def _add_sweep_parser(sub) -> None:
     p = sub.add_parser("sweep", help="predict gait over a range of speeds on Dask (each speed from its neighbour's solution)")
     p.add_argument(
@@ -544,19 +560,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_solve_options(p, out_default=None, defaults={"speed": "Winter's speed and cycle time; with --speed the duration is free"})
     p.set_defaults(func=cmd_track)
 
-    p = sub.add_parser("predict", help="predict gait from an optimality principle")
-    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
-    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
-    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
-    p.add_argument("--guess", help="result folder to start from (default: --baseline if given, else the cached tracking solution)")
-    p.add_argument(
-        "--baseline", metavar="DIR",
-        help="result folder of the unchanged model with the same cost: the default guess, and the prediction is compared with it "
-        "(comparison.csv, comparison.png/.pdf) (default: none, no comparison)",
-    )
-    p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
-    _add_solve_options(p, out_default=None)
-    p.set_defaults(func=cmd_predict)
+    _add_predict_parser(sub)
 
     p = sub.add_parser("study", help="the paper's study on Dask: every cost from two guesses, figures, report")
     p.add_argument("--config", help="study file (TOML); default: the paper's protocol")
