@@ -140,3 +140,14 @@ def test_sweep_rerun_skips_finished_speeds_and_resumes_a_lost_one(swept):
     assert r.stdout.count("finished earlier") == 2 and "J2-at-1.20             converged" in r.stdout
     for a, b in zip(_rows(out), before):
         assert float(a["objective"]) == pytest.approx(float(b["objective"]), rel=1e-9)
+
+
+def test_a_study_variant_is_the_model_of_every_task_and_reads_back():
+    doc = {"speeds": [1.2], "costs": ["J2"], "variant": {"name": "weak-vasti", "set": {"muscles.vasti.f_max": "x0.5"}}}
+    c = config_from_dict(doc)
+    packaged = config_from_dict({}).model()
+    i = packaged.muscle_names.index("vasti_r")
+    assert c.model().params.muscles[i].f_max == pytest.approx(0.5 * packaged.params.muscles[i].f_max)
+    assert c.variant("baseline").name == "weak-vasti"  # recorded in every solve's solution.json
+    assert config_from_dict(c.to_dict()).digest() == c.digest()
+    assert "variant" not in config_from_dict({}).to_dict()  # the packaged model's studies keep their digest
