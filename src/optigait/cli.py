@@ -12,6 +12,7 @@ from pathlib import Path
 
 from . import __version__
 from .settings import FIELDS
+from .settings import default as default_setting
 
 
 class UsageError(Exception):
@@ -165,7 +166,8 @@ def _creatable(parent: Path, target: Path, option: str) -> None:
         raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
-def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
+def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict | None = None) -> int:
+    """Metrics, figures (and ``extra_files``: name -> writer of that path) into the result folder, atomically."""
     from .analysis.metrics import metrics_or_error
     from .plots.gait import save_solution_figures
     from .results.solution import META_FILE
@@ -175,7 +177,7 @@ def _finish(model, sol, out: Path, args: argparse.Namespace) -> int:
     figures = {}
     if not args.no_figures:
         figures = {"figures": lambda p: (p.mkdir(), save_solution_figures(model, sol, p))}
-    sol.save(out, extra_files=figures)
+    sol.save(out, extra_files={**figures, **(extra_files or {})})
     m = sol.meta
     state = "converged" if m["converged"] else "NOT CONVERGED"
     summary = (
@@ -244,12 +246,12 @@ def cmd_predict(args: argparse.Namespace) -> int:
     except CostError as exc:
         raise UsageError(f"--{exc}") from None
     progress = None if args.quiet else sys.stderr
-    if args.guess:
-        # a solution of another variant is only a starting point: allowed, and recorded
-        guess_sol = _load_result(args.guess, model, "--guess", same_parameters=False)
-        description = f"result folder {args.guess}"
-        if guess_sol.meta.get("model", {}).get("digest") != model.params.digest():
-            description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {guess_sol.meta.get('model', {}).get('digest')})"
+    baseline = _baseline(args, model, costs[0].name)
+    if args.guess or baseline is not None:
+        # the baseline's optimum is the closest start for a changed model: the prediction then
+        # says how that gait adapts, not which other optimum the tracking guess leads to
+        guess_sol = baseline if not args.guess else _load_result(args.guess, model, "--guess", same_parameters=False)
+        description = _guess_words(args.guess or args.baseline, guess_sol, model, "result folder" if args.guess else "baseline")
     else:
         guess_sol, folder = cached_tracking(model, settings, progress=progress)
         description = f"tracking solution (cache {folder})"
@@ -259,7 +261,56 @@ def cmd_predict(args: argparse.Namespace) -> int:
         model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description,
         max_vertical_grf_bw=args.max_grf,
     )
-    return _finish(model, sol, out, args)
+    if baseline is None:
+        if _variant(args).overrides:
+            print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)",
+                  file=sys.stderr)
+        return _finish(model, sol, out, args)
+    files, lines = _comparison(model, sol, baseline, args)
+    code = _finish(model, sol, out, args, files)
+    print("\n".join(lines), file=sys.stderr if args.json else sys.stdout)
+    return code
+
+
+def _guess_words(folder: str, guess_sol, model, what: str) -> str:
+    """How solution.json describes a guess folder; a solution of another variant is only a
+    starting point: allowed, and recorded."""
+    description = f"{what} {folder}"
+    digest = guess_sol.meta.get("model", {}).get("digest")
+    if digest != model.params.digest():
+        description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {digest})"
+    return description
+
+
+def _baseline(args: argparse.Namespace, model, cost: str):
+    """The --baseline solution, checked before any work: a solution of the same cost (of
+    any model with the same states: it is what the prediction is compared with)."""
+    if not args.baseline:
+        return None
+    sol = _load_result(args.baseline, model, "--baseline", same_parameters=False)
+    costs = sol.meta.get("problem", {}).get("costs") or [{}]
+    if costs[0].get("name") not in (None, cost):
+        raise UsageError(f"--baseline: '{args.baseline}' was solved with cost {costs[0].get('name')}, this prediction uses {cost}")
+    return sol
+
+
+def _comparison(model, sol, baseline, args: argparse.Namespace) -> tuple[dict, list[str]]:
+    """comparison.csv (and .png/.pdf unless --no-figures) for the result folder, and the
+    lines to print: the variant's gait measures against the baseline's."""
+    from .analysis.compare import comparison_rows, main_lines, measures_of, solution_model, write_comparison_csv
+    from .plots.compare import comparison_figure
+
+    base_model = solution_model(baseline)
+    rows = comparison_rows(measures_of(baseline, base_model), measures_of(sol, model))
+    variant = _variant(args)
+    label = variant.name if variant.overrides else "prediction"
+    files = {"comparison.csv": lambda p: write_comparison_csv(p, rows)}
+    if not args.no_figures:
+        fig = comparison_figure([("baseline", base_model or model, baseline), (label, model, sol)])
+        files.update({f"comparison.{ext}": lambda p: fig.savefig(p, dpi=90) for ext in ("png", "pdf")})
+    head = f"compared with the baseline {args.baseline} (comparison.csv):"
+    note = [] if base_model is not None else ["note: the baseline's model could not be rebuilt; its measures are those saved in its solution.json"]
+    return files, [head, *note, *main_lines(rows, ("baseline", label))]
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -332,9 +383,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     import json
 
     from .study.config import StudyConfigError, config_from_dict, load_config
-    from .study.runner import STUDY_FILE, StudyError, run_study
-    from .study.summary import kept, read_rows
-    from .study.tasks import variant_folder
+    from .study.runner import STUDY_FILE
 
     if args.report_only:
         folder = Path(args.report_only)
@@ -349,6 +398,13 @@ def cmd_study(args: argparse.Namespace) -> int:
         config = load_config(args.config)
     except StudyConfigError as exc:
         raise UsageError(f"--config: {exc}") from None
+    return _run_study(folder, config, args)
+
+
+def _run_study(folder: Path, config, args: argparse.Namespace) -> int:
+    """Run (or resume) a checked study configuration on Dask, then write its report."""
+    from .study.runner import StudyError, run_study
+
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be >= 1, got {args.workers}")
     t0 = time.perf_counter()
@@ -358,22 +414,63 @@ def cmd_study(args: argparse.Namespace) -> int:
         raise UsageError(str(exc)) from None
     wall = time.perf_counter() - t0
     report = _study_report(folder, config, wall, command=_command_line(args))
-    missing = []
-    for name in config.variant_names:
-        rows = read_rows(variant_folder(folder, config, name), config, name)
-        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
-    summary = folder / ("variants.csv" if config.variants else "summary.csv")
-    print(f"study finished in {wall:.0f} s; summary {summary}; report {report}")
+    missing = _unsolved(folder, config)
+    summary = folder / ("speeds.csv" if config.speeds else "variants.csv" if config.variants else "summary.csv")
+    print(f"{'sweep' if config.speeds else 'study'} finished in {wall:.0f} s; summary {summary}; report {report}")
     if missing:
         print(f"no converged solution for: {', '.join(missing)}", file=sys.stderr)
         return 1
     return 0
 
 
+def _unsolved(folder: Path, config) -> list[str]:
+    """What has no converged solution: costs (of each variant), or a sweep's cost and speed."""
+    from .study.summary import kept, read_rows
+    from .study.sweep import speed_rows
+    from .study.tasks import variant_folder
+
+    if config.speeds:
+        return [f"{r['cost']} at {r['speed_m_s']:g} m/s" for r in speed_rows(folder, config) if not r["converged"]]
+    missing = []
+    for name in config.variant_names:
+        rows = read_rows(variant_folder(folder, config, name), config, name)
+        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
+    return missing
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Predict gait over a range of speeds: a study of one chain of solves per cost."""
+    from .model import ParameterError, load_parameters
+    from .model.variants import require_symmetric
+    from .study.config import StudyConfig, StudyConfigError
+    from .study.speeds import SpeedsError, parse_speeds
+
+    try:
+        speeds = parse_speeds(args.speeds)
+    except SpeedsError as exc:
+        raise UsageError(f"--speeds: {exc}") from None
+    folder = _out_folder(args.out)
+    settings = _settings(args)
+    variant = _variant(args)
+    try:
+        require_symmetric(variant.apply(load_parameters()), variant)
+    except ParameterError as exc:
+        raise UsageError(str(exc)) from None
+    costs = tuple(c.strip() for c in args.cost.split(","))
+    try:
+        config = StudyConfig(solve=settings, costs=costs, speeds=speeds, base=variant)
+    except StudyConfigError as exc:  # the costs are all that is left to check; the study file calls them costs
+        raise UsageError(f"--cost: {str(exc).removeprefix('costs: ')}") from None
+    return _run_study(folder, config, args)
+
+
 def _study_report(folder: Path, config, wall: float | None = None, command: str | None = None) -> Path:
     from .study.report import build_report
     from .study.sensitivity import build_variant_report
+    from .study.sweep import build_sweep_report
 
+    if config.speeds:
+        return build_sweep_report(folder, config, wall_time_s=wall, command=command)
     if config.variants:
         return build_variant_report(folder, config, wall_time_s=wall, command=command)
     return build_report(folder, config, wall_time_s=wall, command=command)
@@ -392,8 +489,10 @@ class _Setting(argparse.Action):
         namespace.given = {**namespace.given, self.dest: option_string}
 
 
-def _add_model_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
+def _add_model_options(p: argparse.ArgumentParser, params: bool = True) -> None:
+    """``params``: offer ``--params`` (a study's workers rebuild the packaged model, so a sweep does not)."""
+    if params:
+        p.add_argument("--params", help="model parameter file [TOML] (default: the packaged gait2d 2010 model)")
     p.add_argument(
         "--variant", metavar="FILE",
         help="variant file [TOML: name, [set] table of parameter overrides, [devices.<name>] tables]; examples in studies/interventions/ (default: none)",
@@ -406,22 +505,58 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defaults: dict[str, str] | None = None) -> None:
-    """The solve settings (from their declaration, ``settings.FIELDS``) and the output options;
-    ``defaults``: a default in words instead of the declared one, by setting."""
+def _add_setting_options(p: argparse.ArgumentParser, defaults: dict[str, str] | None = None, skip: tuple[str, ...] = ()) -> None:
+    """One option per solve setting with a flag (``settings.FIELDS``), but those in ``skip``."""
     defaults = defaults or {}
     for f in FIELDS:
-        if f.flag:
+        if f.flag and f.name not in skip:
             p.add_argument(
                 f.flag, *f.flag_aliases, dest=f.name, type=f.kind, default=f.default, action=_Setting,
                 metavar="N" if f.kind is int else f.flag.lstrip("-").replace("-", "_").upper(), help=f.help(defaults.get(f.name)),
             )
+
+
+def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defaults: dict[str, str] | None = None) -> None:
+    """The solve settings (from their declaration, ``settings.FIELDS``) and the output options;
+    ``defaults``: a default in words instead of the declared one, by setting."""
+    _add_setting_options(p, defaults)
     _add_model_options(p)
     p.add_argument("--out", required=out_default is None, default=out_default, help="result folder (required)")
     p.add_argument("--quiet", action="store_true", help="no progress output (default: progress on standard error)")
     p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
     p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
     p.set_defaults(given={})
+
+
+def _add_predict_parser(sub) -> None:
+    p = sub.add_parser("predict", help="predict gait from an optimality principle")
+    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
+    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
+    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
+    p.add_argument("--guess", help="result folder to start from (default: --baseline if given, else the cached tracking solution)")
+    p.add_argument(
+        "--baseline", metavar="DIR",
+        help="result folder of the unchanged model with the same cost: the default guess, and the prediction is compared with it "
+        "(comparison.csv, comparison.png/.pdf) (default: none, no comparison)",
+    )
+    p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
+    _add_solve_options(p, out_default=None)
+    p.set_defaults(func=cmd_predict)
+
+
+def _add_sweep_parser(sub) -> None:
+    p = sub.add_parser("sweep", help="predict gait over a range of speeds on Dask (each speed from its neighbour's solution)")
+    p.add_argument(
+        "--speeds", required=True,
+        help="START:STOP:STEP [m/s], both ends included (0.8:1.6:0.1), or a list 0.8,1.0,1.2; each in (0, 5], at most 50 (required)",
+    )
+    p.add_argument("--cost", default="J2", help="cost, or costs separated by commas: J1..J8, metabolic (default %(default)s)")
+    _add_setting_options(p, skip=("speed",))  # every speed of the sweep is its own
+    _add_model_options(p, params=False)
+    p.add_argument("--out", required=True, help="sweep folder: solves/<cost>-at-<speed>/, speeds.csv, figures/, report.html (required)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    p.set_defaults(func=cmd_sweep, given={}, speed=default_setting("speed"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -445,14 +580,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_solve_options(p, out_default=None, defaults={"speed": "Winter's speed and cycle time; with --speed the duration is free"})
     p.set_defaults(func=cmd_track)
 
-    p = sub.add_parser("predict", help="predict gait from an optimality principle")
-    p.add_argument("--cost", default="J4", help="cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default %(default)s)")
-    p.add_argument("--p", type=float, help="custom exponent p of Eq. 9 [1], > 0 (default: the exponent of --cost)")
-    p.add_argument("--weighting", help="custom weighting of Eq. 9: unit or volume (default: the weighting of --cost)")
-    p.add_argument("--guess", help="result folder to start from (default: the cached tracking solution)")
-    p.add_argument("--max-grf", type=float, metavar="BW", help="limit each foot's vertical GRF [body weights, > 1] (default: no limit)")
-    _add_solve_options(p, out_default=None)
-    p.set_defaults(func=cmd_predict)
+    _add_predict_parser(sub)
 
     p = sub.add_parser("study", help="the paper's study on Dask: every cost from two guesses, figures, report")
     p.add_argument("--config", help="study file (TOML); default: the paper's protocol")
@@ -461,6 +589,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="local workers (default: one per core)")
     p.add_argument("--report-only", metavar="DIR", help="rebuild figures and report of a study folder")
     p.set_defaults(func=cmd_study)
+
+    _add_sweep_parser(sub)
 
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),
