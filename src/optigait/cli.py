@@ -440,8 +440,7 @@ def _unsolved(folder: Path, config) -> list[str]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Predict gait over a range of speeds: a study of one chain of solves per cost."""
-    from .model import ParameterError, load_parameters
-    from .model.variants import require_symmetric
+    from .model import Model, ParameterError, load_parameters
     from .study.config import StudyConfig, StudyConfigError
     from .study.speeds import SpeedsError, parse_speeds
 
@@ -453,9 +452,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     settings = _settings(args)
     variant = _variant(args)
     try:
-        require_symmetric(variant.apply(load_parameters()), variant)
+        model = Model(variant.apply(load_parameters()))  # a sweep solves the packaged model (its workers rebuild it)
     except ParameterError as exc:
         raise UsageError(str(exc)) from None
+    _cycle(args, model, settings)  # --cycle half with one leg changed: refused here
     costs = tuple(c.strip() for c in args.cost.split(","))
     try:
         config = StudyConfig(solve=settings, costs=costs, speeds=speeds, base=variant)

@@ -101,9 +101,11 @@ class StudyConfig:
         if not self.speeds:
             self._check_protocol()
         try:
-            require_symmetric(self.base.apply(load_parameters()), self.base)
+            choose_cycle(self.base.apply(load_parameters()), self.solve.cycle, one_sided_entries(self.base))
         except ParameterError as exc:
             raise StudyConfigError(f"variant ({self.base.name}): {str(exc).removeprefix('--set ')}") from None
+        except SettingsError as exc:  # cycle = "half" with one leg changed
+            raise StudyConfigError(f"variant ({self.base.name}): {exc.worded('study')}") from None
         names = [v.name for v in self.variants]
         for i, name in enumerate(names):
             if name == BASELINE or name in names[:i]:

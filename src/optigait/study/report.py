@@ -225,6 +225,8 @@ def build_report(
         + f"<p>Pearson correlation: {'-' if corr is None else f'{corr:.3f}'}</p>",
         "<h2>Solves</h2>" + html_parts.table(rows, report_text.SOLVE_COLUMNS),
         "<h2>Gait measures of each solve</h2>" + html_parts.table(rows, report_text.MEASURE_COLUMNS),
+        "<h2>Left and right legs</h2><p>Asymmetry index 2|R − L| / (|R| + |L|) × 100 %; a half-cycle solve has equal legs by"
+        " construction, a full-cycle one (a one-sided model) need not.</p>" + html_parts.table(rows, report_text.SIDE_TABLE_COLUMNS),
         "<h2>Figures</h2>",
     ]
     for name, fig in figs.items():

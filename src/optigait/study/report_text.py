@@ -35,6 +35,18 @@ MEASURE_COLUMNS = {
     "stance_fraction": "stance (fraction of the cycle)",
     "cost_of_transport_j_per_kg_m": "net metabolic cost of transport (J/(kg m))",
 }
+SIDE_TABLE_COLUMNS = {
+    "task": "solve",
+    "cycle": "cycle solved",
+    "step_length_m_r": "step length right (m)",
+    "step_length_m_l": "step length left (m)",
+    "stance_fraction_r": "stance right (fraction)",
+    "stance_fraction_l": "stance left (fraction)",
+    "peak_vertical_grf_bw_r": "peak vertical GRF right (BW)",
+    "peak_vertical_grf_bw_l": "peak vertical GRF left (BW)",
+    "asymmetry_step_length_m_pct": "step length asymmetry (%)",
+    "asymmetry_peak_knee_moment_nm_pct": "peak knee moment asymmetry (%)",
+}
 VARIANT_COLUMNS = {
     "variant": "variant",
     "cost": "cost",

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis.metrics import SIDE_MEASURES
 from ..atomic import atomic_file
 from ..problem.costs import COST_FAMILY
 from ..results.solution import META_FILE
@@ -22,9 +23,12 @@ MEASURES = (
     "foot_angle_at_contact_deg", "contact_pattern", "contact_to_foot_flat_ms", "peak_tibialis_ant_activation_at_contact",
     "trunk_lean_mean_deg", "trunk_lean_range_deg", "stance_fraction", "cost_of_transport_j_per_kg_m",
 )
+# each leg's measures and their asymmetry index (analysis.metrics.SIDE_MEASURES): equal legs by
+# construction for a half-cycle solve, the point of a full-cycle one
+SIDE_COLUMNS = tuple(f"{m}_{side}" for m in SIDE_MEASURES for side in ("r", "l")) + tuple(f"asymmetry_{m}_pct" for m in SIDE_MEASURES)
 COLUMNS = (
     "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "first_pass_objective", "objective_relative_change",
-    "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES, "half_cycle_duration_s",
+    "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES, "half_cycle_duration_s", "cycle", *SIDE_COLUMNS,
 )
 
 # the paper's section 4: stance knee flexion of 20 deg or more for these costs, straight-legged for the others
@@ -67,9 +71,18 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             "local_minimum": False,
             **{k: m.get(k) for k in MEASURES},
             "half_cycle_duration_s": meta.get("half_cycle_duration_s"),
+            "cycle": meta.get("cycle", "half"),
+            **_side_columns(m),
         })
     choose_kept(rows)
     return rows
+
+
+def _side_columns(m: dict) -> dict:
+    sides, asym = m.get("per_side") or {}, m.get("asymmetry_index_pct") or {}
+    out = {f"{k}_{side}": (sides.get(side) or {}).get(k) for k in SIDE_MEASURES for side in ("r", "l")}
+    out.update({f"asymmetry_{k}_pct": asym.get(k) for k in SIDE_MEASURES})
+    return out
 
 
 def _metrics(model, folder: Path, task_id: str, meta: dict) -> dict:

@@ -33,12 +33,17 @@ def test_small_study_produces_summary_figures_and_report(small):
     assert sum(t["kept"] == "True" for t in j4) == 1 and sum(t["local_minimum"] == "True" for t in j4) == 1
     kept = next(t for t in j4 if t["kept"] == "True")
     assert float(kept["objective"]) == min(float(t["objective"]) for t in j4)
+    for t in table:  # half-cycle solves: each leg's measures are there, and equal
+        assert t["cycle"] == "half" and float(t["step_length_m_r"]) > 0.3
+        assert float(t["step_length_m_r"]) == pytest.approx(float(t["step_length_m_l"]), rel=1e-9)
+        assert float(t["asymmetry_peak_knee_moment_nm_pct"]) == pytest.approx(0.0, abs=1e-6)
     for name in ("fig1_volume_weights", "fig2_unit_weights", "fig3_stick_figures", "fig4_activations"):
         for ext in ("png", "svg"):
             assert (out / "figures" / f"{name}.{ext}").stat().st_size > 1000
     report = (out / "report.html").read_text()
     assert "Compared with the paper" in report and "data:image/png;base64," in report and "Table 2" in report
     assert "J2 (p = 2, unit weights): peak stance knee flexion" in report
+    assert "Left and right legs" in report and "step length asymmetry (%)" in report
     # one line per solve and a bar over the study
     lines = [l for l in r.stdout.splitlines() if "] " in l and "/4" in l]
     assert len(lines) == 4 and lines[-1].count("#") == 30
