@@ -18,3 +18,17 @@ def model():
     from optigait.model import Model  # after the environment above is set
 
     return Model()
+
+
+# The suite runs on every core (`pytest -n auto --dist loadgroup`, see Makefile). The
+# session-wide solves are the expensive part: each is made once per worker that needs it,
+# so every test that uses one goes to the same worker.
+SHARED_SOLVES = ("small", "solved", "solves", "swept")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        for name in SHARED_SOLVES:
+            if name in getattr(item, "fixturenames", ()):
+                item.add_marker(pytest.mark.xdist_group(name))
+                break
