@@ -31,6 +31,24 @@ def _winter_band(ax, name: str, scale: float) -> None:
     ax.plot(pct, mean, color="0.5", lw=1)
 
 
+def _left_at_right_phase(full: Solution, right_column: str) -> tuple[np.ndarray, np.ndarray]:
+    """The left leg's curve of a right-leg column, shifted half a cycle so that it lies on the
+    right leg's phase: for a solve of a symmetric model it is the right leg's curve; for a
+    one-sided model (a full-cycle solve) the difference is the asymmetry."""
+    pct = (_percent(full) - 50.0) % 100.0
+    order = np.argsort(pct, kind="stable")
+    return pct[order], full.column(right_column[:-2] + "_l")[order]
+
+
+def _plot_legs(ax, model: Model, solutions: dict[str, Solution], col: str, scale: float) -> None:
+    for name, sol in solutions.items():
+        full = sol.full_cycle(model)
+        line = ax.plot(_percent(full), scale * full.column(col), label=name)[0]
+        if sol.cycle == "full":
+            x, y = _left_at_right_phase(full, col)
+            ax.plot(x, scale * y, ls="--", color=line.get_color(), label=f"{name}, left leg (half a cycle later)")
+
+
 def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str = "") -> Figure:
     fig = Figure(figsize=(11, 8), layout="constrained")
     axes = fig.subplots(3, 2)
@@ -38,16 +56,12 @@ def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str =
     for row, (col, wname, label, sign) in enumerate(ANGLES):
         ax = axes[row, 0]
         _winter_band(ax, f"{wname}_r", sign * 180.0 / np.pi)
-        for name, sol in solutions.items():
-            full = sol.full_cycle(model)
-            ax.plot(_percent(full), sign * np.degrees(full.column(col)), label=name)
+        _plot_legs(ax, model, solutions, col, sign * 180.0 / np.pi)
         ax.set_ylabel(label)
     for row, (col, wname, label) in enumerate(GRFS):
         ax = axes[row, 1]
         _winter_band(ax, f"{wname}_r", 1.0)
-        for name, sol in solutions.items():
-            full = sol.full_cycle(model)
-            ax.plot(_percent(full), full.column(col) / bw, label=name)
+        _plot_legs(ax, model, solutions, col, 1.0 / bw)
         ax.set_ylabel(label)
     _status_panel(axes[2, 1], model, solutions)
     for ax in axes.ravel()[:-1]:
@@ -55,7 +69,8 @@ def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str =
         ax.set_xlabel("gait cycle (%)")
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle(title or "joint angles and ground reaction forces, right leg")
+    legs = "right leg; left leg dashed where a full cycle was solved" if any(s.cycle == "full" for s in solutions.values()) else "right leg"
+    fig.suptitle(title or f"joint angles and ground reaction forces, {legs}")
     return fig
 
 
@@ -82,6 +97,13 @@ def _status_panel(ax, model: Model, solutions: dict[str, Solution]) -> None:
             f"  stance knee flexion {g.peak_stance_knee_flexion_deg:.1f} deg; trunk lean {g.trunk_lean_mean_deg:.1f} deg "
             f"(range {g.trunk_lean_range_deg:.1f})"
         )
+        if sol.cycle == "full":
+            r, l = g.per_side["r"], g.per_side["l"]
+            lines.append(
+                f"  step right/left {r['step_length_m']:.3f}/{l['step_length_m']:.3f} m, stance {r['stance_fraction']:.2f}/"
+                f"{l['stance_fraction']:.2f}; asymmetry: step {g.asymmetry_index_pct['step_length_m']:.1f} %, "
+                f"peak knee moment {g.asymmetry_index_pct['peak_knee_moment_nm']:.1f} %"
+            )
     ax.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=8, family="monospace", wrap=True)
 
 
