@@ -4,10 +4,10 @@ turn the numbers back into a self-describing Solution. Used by the CLI and the s
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 import os
 import platform
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
@@ -18,7 +18,7 @@ import scipy
 from . import __version__
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
-from .problem.gait import GaitProblem, choose_cycle
+from .problem.gait import GaitProblem, choose_cycle, half_cycles
 from .problem.gait_data import GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
@@ -169,7 +169,7 @@ def track(
     duration = min(max(w.cycle_duration / 2.0, lo), hi)
     description = f"{w.source} mean kinematics"
     cycle = solve_cycle(model, s)
-    span = 2 if cycle == "full" else 1  # the data cover the whole cycle; a half cycle takes 0-50 %
+    span = half_cycles(cycle)  # the data cover the whole cycle; a half cycle takes 0-50 %
     with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
         guess = data_guess(model, span * s.nodes, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()

@@ -39,6 +39,11 @@ def check_max_grf(limit: float | None) -> None:
 CYCLES = ("half", "full")  # what a problem covers; the setting's "auto" is resolved by choose_cycle
 
 
+def half_cycles(cycle: str) -> int:
+    """How many half cycles a problem (or a result) of ``cycle`` covers: 1 or 2."""
+    return CYCLES.index(cycle) + 1
+
+
 def choose_cycle(params: Parameters, requested: str = "auto", entries: tuple[str, ...] = ()) -> str:
     """The cycle a solve of this model covers: ``requested`` ("half" or "full"), or for "auto"
     half when the legs are alike and full when they differ (a half cycle mirrors one leg onto
@@ -69,7 +74,7 @@ class GaitProblem:
     @property
     def half_cycles(self) -> int:
         """How many half cycles the problem covers (its duration bounds are this many times ``duration``)."""
-        return CYCLES.index(self.cycle) + 1
+        return half_cycles(self.cycle)
 
     def __post_init__(self):
         # the settings' own rules (SettingsError): a problem may be built without a Settings

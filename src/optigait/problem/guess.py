@@ -8,6 +8,7 @@ import numpy as np
 from ..model import Model
 from ..model.statics import IsometricSolver
 from ..transcription import Trajectory
+from .gait import half_cycles
 from .gait_data import GaitData
 from .winter import winter_data
 
@@ -25,7 +26,7 @@ def data_guess(
     ``activation``; controls equal to that activation."""
     w = data if data is not None else winter_data()
     n = intervals
-    span = 2 if cycle == "full" else 1  # half cycles covered
+    span = half_cycles(cycle)
     tau = np.linspace(0.0, 1.0, n + 1)
     q = np.zeros((n + 1, model.nq))
     q[:, model.state_index("trunk_x")] = speed * duration * tau

@@ -23,6 +23,7 @@ import numpy as np
 from ..atomic import atomic_folder
 from ..model import Model
 from ..model.gait2d import GRF_NAMES
+from ..problem.gait import CYCLES, half_cycles
 
 TRAJECTORY_FILE = "trajectory.csv"
 META_FILE = "solution.json"
@@ -65,7 +66,7 @@ class Solution:
 
     @property
     def half_cycles(self) -> int:
-        return 2 if self.cycle == "full" else 1
+        return half_cycles(self.cycle)
 
     @property
     def duration(self) -> float:
@@ -163,14 +164,14 @@ def _check_node_count(folder: Path, meta: dict, rows: int) -> None:
     tells (N intervals per half cycle: N + 1 rows, 2N + 1 for a full cycle; older folders
     without it are taken as they are)."""
     cycle = meta.get("cycle", "half")
-    if cycle not in ("half", "full"):
-        raise SolutionError(f"result folder '{folder}': {META_FILE} cycle: must be half or full, got {cycle!r}")
+    if cycle not in CYCLES:
+        raise SolutionError(f"result folder '{folder}': {META_FILE} cycle: must be {' or '.join(CYCLES)}, got {cycle!r}")
     if "nodes" not in meta:
         return
     nodes = meta["nodes"]
     if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 1:
         raise SolutionError(f"result folder '{folder}': {META_FILE} nodes: must be a whole number >= 1, got {nodes!r}")
-    intervals = nodes * (2 if cycle == "full" else 1)
+    intervals = nodes * half_cycles(cycle)
     if rows != intervals + 1:
         per = " per half cycle, full cycle" if cycle == "full" else ""
         raise SolutionError(
