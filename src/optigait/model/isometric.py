@@ -55,14 +55,15 @@ def isometric_curves(model: Model, joint: str, n_angles: int = 41, sweeps=None) 
     a_pos = (arms > 0) * model.excitable
     a_neg = (arms < 0) * model.excitable
     solver = IsometricSolver(model)
-    out = {k: np.zeros((len(others), n_angles)) for k in ("passive", "pos", "neg")}
-    for i, o in enumerate(others):
-        for k, ang in enumerate(angles):
-            q = np.zeros(model.nq)
-            q[model.state_index("trunk_y")] = 2.0  # clear of the ground (contact does not enter joint moments anyway)
-            q[idx] = ang * DEG
-            q[other_idx] = o * DEG
-            for key, act in (("passive", 0.0), ("pos", a_pos), ("neg", a_neg)):
-                x = solver.state(q, act)
-                out[key][i, k] = float(np.asarray(model.joint_moments(x=x)["total"]).ravel()[jrow])
+    q = np.zeros((len(others), n_angles, model.nq))
+    q[..., model.state_index("trunk_y")] = 2.0  # clear of the ground (contact does not enter joint moments anyway)
+    q[..., idx] = angles[None, :] * DEG
+    q[..., other_idx] = np.asarray(others)[:, None] * DEG
+    poses = q.reshape(-1, model.nq)
+    moments = model.joint_moments.map(poses.shape[0])
+    out = {}
+    for key, act in (("passive", 0.0), ("pos", a_pos), ("neg", a_neg)):
+        x = solver.states(poses, act)
+        total = np.asarray(moments(x=x.T)["total"])[jrow]
+        out[key] = total.reshape(len(others), n_angles)
     return MomentCurves(joint, angles, other, np.asarray(others), out["passive"], out["pos"], out["neg"])

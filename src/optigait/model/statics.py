@@ -117,31 +117,44 @@ class IsometricSolver:
         self._residual = ca.Function("isometric_balance", [lce, par], [res])
 
     def lce(self, q, a, iterations: int = 64) -> np.ndarray:
+        """Balanced CE lengths (n_muscles,) at one pose ``q`` and activation ``a``."""
+        return self.lce_many(np.asarray(q, dtype=float)[None, :], a, iterations)[0]
+
+    def lce_many(self, q, a, iterations: int = 64) -> np.ndarray:
+        """Balanced CE lengths (N, n_muscles) at N poses (rows of ``q``) and activations (a
+        scalar, one row, or N rows); ``slack`` (N, n_muscles) then tells which were slack.
+        All poses are bisected together: one call of the residual per bisection step."""
         nm = self.model.n_muscles
-        par = np.concatenate([np.asarray(q, dtype=float), np.broadcast_to(a, (nm,))])
-        lo = np.full(nm, self.LCE_BRACKET[0])
-        hi = np.full(nm, self.LCE_BRACKET[1])
-        r_lo = self._eval(lo, par)
-        r_hi = self._eval(hi, par)
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        a = np.broadcast_to(np.asarray(a, dtype=float), (q.shape[0], nm))
+        par = np.hstack([q, a]).T
+        lo = np.full((nm, q.shape[0]), self.LCE_BRACKET[0])
+        hi = np.full((nm, q.shape[0]), self.LCE_BRACKET[1])
+        residual = self._residual.map(q.shape[0])
+        r_lo = np.asarray(residual(lo, par))
+        r_hi = np.asarray(residual(hi, par))
         if np.any(r_hi > 0):
-            bad = [n for n, r in zip(self.model.muscle_names, r_hi) if r > 0]
+            bad = [n for n, r in zip(self.model.muscle_names, r_hi.max(axis=1)) if r > 0]
             raise RuntimeError(f"no isometric balance up to lce {self.LCE_BRACKET[1]} for {', '.join(bad)}")
-        self.slack = r_lo <= 0
-        hi = np.where(self.slack, lo, hi)
+        slack = r_lo <= 0
+        hi = np.where(slack, lo, hi)
         for _ in range(iterations):
             mid = 0.5 * (lo + hi)
-            r_mid = self._eval(mid, par)
+            r_mid = np.asarray(residual(mid, par))
             same = np.sign(r_mid) == np.sign(r_lo)
             lo = np.where(same, mid, lo)
             r_lo = np.where(same, r_mid, r_lo)
             hi = np.where(same, hi, mid)
-        return 0.5 * (lo + hi)
-
-    def _eval(self, lce, par) -> np.ndarray:
-        return np.asarray(self._residual(lce, par)).ravel()
+        self.slack = slack.T[0] if q.shape[0] == 1 else slack.T
+        return (0.5 * (lo + hi)).T
 
     def state(self, q, a) -> np.ndarray:
         """The full state: q, zero velocities, balanced lce, activation a."""
-        nq = self.model.nq
-        a = np.broadcast_to(np.asarray(a, dtype=float), (self.model.n_muscles,))
-        return np.concatenate([q, np.zeros(nq), self.lce(q, a), a])
+        return self.states(np.asarray(q, dtype=float)[None, :], a)[0]
+
+    def states(self, q, a) -> np.ndarray:
+        """Full states (N, nx) at N poses: zero velocities, balanced lce, activations ``a``
+        (a scalar, one row or N rows)."""
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        a = np.broadcast_to(np.asarray(a, dtype=float), (q.shape[0], self.model.n_muscles))
+        return np.hstack([q, np.zeros_like(q), self.lce_many(q, a), a])

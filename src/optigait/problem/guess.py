@@ -49,7 +49,7 @@ def data_guess(
         nxt = q[k + 1] if k < n else later(q[1], speed * duration)
         qd[k] = (nxt - prev) / (2 * h)
     iso = IsometricSolver(model)
-    lce = np.array([iso.lce(q[k], activation) for k in range(n + 1)])
+    lce = iso.lce_many(q, activation)
     a = np.full((n + 1, model.n_muscles), activation)
     x = np.hstack([q, qd, lce, a])
     u = np.full((n, model.nu), activation)
