@@ -23,20 +23,24 @@ def animate(model: Model, sol: Solution, path: str | Path, cycles: int = 2, fps:
     frames = int(round(cycles * period * fps))
     fig = Figure(figsize=(8, 4), layout="constrained")
     ax = fig.subplots()
-    x_hi = start + cycles * stride + 0.6
+    ax.axhline(0.0, color="0.4", lw=1)
+    ax.set_xlim(start - 0.6, start + cycles * stride + 0.6)
+    ax.set_ylim(-0.05, 1.55)
+    ax.set_aspect("equal")
+    title = ax.set_title("t = 0.00 s")
+    fig.canvas.draw()
+    fig.set_layout_engine("none")  # the layout of the first frame for all: fixed axes, and 5x faster
+    fixed = len(ax.lines)
 
     def frame(i):
-        ax.clear()
+        for line in ax.lines[fixed:]:
+            line.remove()
         t = (i / fps) % period
         c = int((i / fps) // period)
         q = np.array([np.interp(t, full.time - full.time[0], full.states[:, j]) for j in range(model.nq)])
         q[model.state_index("trunk_x")] += c * stride
         draw_pose(ax, model, q)
-        ax.axhline(0.0, color="0.4", lw=1)
-        ax.set_xlim(start - 0.6, x_hi)
-        ax.set_ylim(-0.05, 1.55)
-        ax.set_aspect("equal")
-        ax.set_title(f"t = {i / fps:.2f} s")
+        title.set_text(f"t = {i / fps:.2f} s")
 
     anim = FuncAnimation(fig, frame, frames=frames)
     with atomic_file(path, suffix=".gif") as tmp:
