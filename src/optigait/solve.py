@@ -233,19 +233,21 @@ class _Pass:
     rescaled: bool = False  # stopped to go on re-scaled (RESCALE_FALL), not IPOPT's verdict
 
 
-# the derivative functions IPOPT's interface generates (most of the build time)
-DERIVATIVES = {"grad_f": "nlp_grad_f", "jac_g": "nlp_jac_g", "hess_lag": "nlp_hess_l"}
-
-
 @dataclass
 class NLPFunctions:
-    """What IPOPT's CasADi interface builds for one NLP: the expanded (SX) objective and
-    constraints and their derivatives. Building them is most of a build's time; an NLP of the
-    same symbolic form (another guess, a restart, another cost of the same family whose
-    numbers enter as parameters) reuses them."""
+    """What IPOPT's CasADi interface needs for one NLP: the expanded (SX) objective and
+    constraints, and their derivatives made interval by interval (the transcription's
+    ``derivatives``). An NLP of the same symbolic form (another guess, a restart, another cost
+    of the same family whose numbers enter as parameters) reuses them."""
 
     oracle: ca.Function
     derivatives: dict[str, ca.Function]
+
+    @classmethod
+    def of(cls, transcription: Transcription) -> "NLPFunctions":
+        nlp = transcription.nlp
+        oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]).expand()
+        return cls(oracle, transcription.derivatives())
 
 
 # Reuse is keyed by the NLP's own serialised expression graph, which holds every number the
@@ -280,10 +282,8 @@ def _ipopt_pass(
     # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
     # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback, "calc_lam_p": False}
-    if functions is None:
-        solver = ca.nlpsol("gait", "ipopt", transcription.nlp, solver_opts)
-    else:
-        solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
+    functions = functions or NLPFunctions.of(transcription)
+    solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
     build = time.perf_counter() - t0
     check_interrupt()  # Ctrl-C while the NLP was built: stop before IPOPT starts
     args = {"x0": w0, "p": transcription.parameters, "lbx": transcription.lbx, "ubx": transcription.ubx, "lbg": transcription.lbg, "ubg": transcription.ubg}
@@ -296,7 +296,6 @@ def _ipopt_pass(
     check_interrupt()  # IPOPT stopped on Ctrl-C: the caller must not write a result
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
-    functions = functions or NLPFunctions(solver.oracle(), {key: solver.get_function(name) for key, name in DERIVATIVES.items()})
     return _Pass(
         w=np.asarray(sol["x"]).ravel(),
         lam_x=np.asarray(sol["lam_x"]).ravel(),

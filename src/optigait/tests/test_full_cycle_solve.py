@@ -1,9 +1,16 @@
-"""A full-cycle solve of the unchanged model reproduces the half-cycle solution (the symmetry
-emerges), and a full-cycle result folder is used as it is by the loader, metrics and export.
+"""Full-cycle solves of the unchanged model: the half-cycle solution unfolded is a solution of
+the full-cycle problem (feasible, the same objective), a full-cycle solve from it converges no
+worse, and a full-cycle result folder is used as it is by the loader, metrics and export.
+
+The full-cycle solve is not required to stay symmetric: at this coarse mesh (10 intervals per
+half cycle) IPOPT leaves the symmetric optimum for an asymmetric gait with a lower objective
+(measured 2026-12-14: 0.039267 against 0.039364, -0.25 %; from the unfolded solution with the
+right side's excitations +0.05 and the left knee -0.05 rad it ended 0.2 % above it instead),
+so "the symmetry emerges" holds for a solver path, not for the problem (README, Results).
 
 Runtime: about 20 s on one core (J2 at 10 intervals per half cycle: the half cycle from
-Winter's kinematics and the full cycle of 20 intervals from it, 17 s together; the CLI predict
-of a one-sided variant, one iteration, and its export, 3 s)."""
+Winter's kinematics and the full cycle of 20 intervals from it; the CLI predict of a one-sided
+variant, one iteration, and its export, 3 s)."""
 
 import dataclasses
 import json
@@ -11,16 +18,15 @@ import os
 import subprocess
 import sys
 
+import casadi as ca
 import numpy as np
 import pytest
 
 from optigait.analysis.metrics import boundary_violation, gait_metrics
-from optigait.pipeline import Settings, guess_from_solution, solve_gait
-from optigait.problem.bounds import state_scale
+from optigait.pipeline import Settings, build_gait, guess_from_solution, solve_gait
 from optigait.problem.costs import family_cost
 from optigait.problem.guess import data_guess
 from optigait.results import load_solution
-from optigait.transcription import Trajectory
 
 N = 10  # intervals per half cycle
 
@@ -30,32 +36,28 @@ def solves(model, tmp_path_factory):
     settings = Settings(nodes=N, tolerance=1e-6)
     half = solve_gait(model, [family_cost("J2")], settings, data_guess(model, N, settings.speed, 0.55), progress=None)
     full_settings = dataclasses.replace(settings, cycle="full")
-    g = guess_from_solution(half, full_settings, model)
-    # made one-sided on purpose, so that the solve has to find the symmetry, not keep it
-    right = [i for i, n in enumerate(model.control_names) if n.endswith("_r")]
-    u = g.u.copy()
-    u[:, right] = np.clip(u[:, right] + 0.05, 0.0, 1.0)
-    x = g.x.copy()
-    x[:, model.state_index("knee_l")] -= 0.05
-    full = solve_gait(model, [family_cost("J2")], full_settings, Trajectory(x, u, g.duration), progress=None)
+    full = solve_gait(model, [family_cost("J2")], full_settings, guess_from_solution(half, full_settings, model), progress=None)
     root = tmp_path_factory.mktemp("cycles")
     half.save(root / "half")
     full.save(root / "full")
-    return {"half": half, "full": full, "root": root}
+    half.full_cycle(model).save(root / "unfolded")
+    return {"half": half, "full": full, "root": root, "full_settings": full_settings}
 
 
-def test_a_full_cycle_of_the_unchanged_model_is_the_half_cycle_solution(model, solves):
+def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_the_full_solve_is_no_worse(model, solves):
     half, full = solves["half"], solves["full"]
     assert half.converged and full.converged
     assert full.meta["cycle"] == "full" and half.meta["cycle"] == "half" and full.intervals == 2 * N
-    assert full.meta["objective"] == pytest.approx(half.meta["objective"], rel=1e-4)
-    scale = state_scale(model)
-    # left and right agree: the second half is the first mirrored, half a stride on
-    mirrored = model.half_cycle_later(full.states[: N + 1], full.advance / 2)
-    assert np.max(np.abs(full.states[N:] - mirrored) / scale) < 1e-4
-    assert np.max(np.abs(full.states - half.full_cycle(model).states) / scale) < 1e-4
-    assert boundary_violation(model, full) < 1e-6
-    assert full.meta["half_cycle_duration_s"] == pytest.approx(half.meta["half_cycle_duration_s"], rel=1e-4)
+    tr = build_gait(model, [family_cost("J2")], solves["full_settings"]).transcription
+    unfolded = half.full_cycle(model)
+    w = tr.pack(guess_from_solution(unfolded, solves["full_settings"], model))
+    f, g = ca.Function("nlp", [tr.nlp["x"], tr.nlp["p"]], [tr.nlp["f"], tr.nlp["g"]])(w, tr.parameters)
+    g = np.asarray(g).ravel()
+    assert float(f) == pytest.approx(half.meta["objective"], rel=1e-9)  # the same cost over twice the intervals
+    assert np.max(np.maximum(tr.lbg - g, g - tr.ubg)) < 1e-6  # defects and periodicity: feasible
+    assert boundary_violation(model, unfolded) < 1e-6 and boundary_violation(model, full) < 1e-6
+    assert full.meta["objective"] <= half.meta["objective"] * (1 + 1e-4)
+    assert full.meta["half_cycle_duration_s"] == pytest.approx(half.meta["half_cycle_duration_s"], rel=0.05)
 
 
 def test_a_full_cycle_folder_loads_as_it_was_saved_and_is_not_unfolded_again(model, solves):
@@ -64,14 +66,17 @@ def test_a_full_cycle_folder_loads_as_it_was_saved_and_is_not_unfolded_again(mod
     loaded = load_solution(solves["root"] / "full", model)
     assert loaded.cycle == "full" and loaded.intervals == 2 * N and loaded.full_cycle(model) is loaded
     assert load_solution(solves["root"] / "half", model).cycle == "half"
-    on_full, on_half = gait_metrics(model, loaded), gait_metrics(model, solves["half"])
-    assert on_full.stride_length_m == pytest.approx(on_half.stride_length_m, rel=1e-4)
-    assert on_full.stance_fraction == on_half.stance_fraction
-    assert set(on_half.asymmetry_index_pct.values()) == {0.0}  # symmetric by construction
-    assert max(on_full.asymmetry_index_pct.values()) < 0.1  # symmetric within the solve tolerance
-    r, l = on_full.per_side["r"], on_full.per_side["l"]
+    r, l = gait_metrics(model, loaded).per_side["r"], gait_metrics(model, loaded).per_side["l"]
     assert r["step_time_s"] + l["step_time_s"] == pytest.approx(loaded.duration, rel=1e-12)
     assert r["step_length_m"] + l["step_length_m"] == pytest.approx(loaded.advance, rel=1e-12)
+    # the symmetric gait saved as a full cycle: the same measures per leg as its half cycle
+    unfolded = load_solution(solves["root"] / "unfolded", model)
+    on_full, on_half = gait_metrics(model, unfolded), gait_metrics(model, solves["half"])
+    assert unfolded.cycle == "full" and unfolded.intervals == 2 * N
+    assert on_full.stride_length_m == pytest.approx(on_half.stride_length_m, rel=1e-9)
+    assert on_full.stance_fraction == on_half.stance_fraction
+    assert set(on_half.asymmetry_index_pct.values()) == {0.0}  # symmetric by construction
+    assert max(on_full.asymmetry_index_pct.values()) < 1e-6  # the unfolding keeps it so
 
 
 def test_a_one_sided_variant_is_predicted_over_the_full_cycle_from_a_half_cycle_guess(solves, tmp_path):
