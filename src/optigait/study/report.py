@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import html
-import io
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..atomic import atomic_file, write_text
+from ..atomic import write_text
 from ..model import Model
 from ..model.variants import BASELINE
 from ..plots.gait import angles_grf_figure, stick_figure
+from ..plots.save import save_figure
 from ..results import SolutionError, load_solution
 from . import html as html_parts
 from . import report_text
@@ -81,7 +81,8 @@ def _fig3(model: Model, sols: dict) -> Figure:
     return fig
 
 
-def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Figure]:
+def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Path]:
+    """Figs 1-4 as PNG and SVG files under ``folder``/figures; returns the PNG paths."""
     figs = {
         "fig1_volume_weights": angles_grf_figure(model, {c: sols[c] for c in VOLUME if c in sols}, "Fig. 1: volume weights (J5-J8)"),
         "fig2_unit_weights": angles_grf_figure(model, {c: sols[c] for c in UNIT if c in sols}, "Fig. 2: unit weights (J1-J4)"),
@@ -91,10 +92,8 @@ def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Figure]:
     out = Path(folder) / "figures"
     out.mkdir(exist_ok=True)
     for name, fig in figs.items():
-        for ext in ("png", "svg"):
-            with atomic_file(out / f"{name}.{ext}", suffix=f".{ext}") as tmp:
-                fig.savefig(tmp, dpi=90)
-    return figs
+        save_figure(fig, out / name, ("png", "svg"))
+    return {name: out / f"{name}.png" for name in figs}
 
 
 def comparison(rows: list[dict]) -> list[str]:
@@ -182,12 +181,6 @@ def _fmt(v, spec=".2f"):
     return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, spec)
 
 
-def _png(fig: Figure) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    return buf.getvalue()
-
-
 def build_report(
     folder: str | Path, config: StudyConfig, wall_time_s: float | None = None, command: str | None = None, variant: str = BASELINE
 ) -> Path:
@@ -229,7 +222,7 @@ def build_report(
         " construction, a full-cycle one (a one-sided model) need not.</p>" + html_parts.table(rows, report_text.SIDE_TABLE_COLUMNS),
         "<h2>Figures</h2>",
     ]
-    for name, fig in figs.items():
-        parts.append(html_parts.figure(_png(fig), report_text.CAPTIONS.get(name, name.replace("_", " "))))
+    for name, png in figs.items():  # the PNG files themselves, not rendered again
+        parts.append(html_parts.figure(png.read_bytes(), report_text.CAPTIONS.get(name, name.replace("_", " "))))
     parts.append("</body></html>")
     return write_text(folder / "report.html", "\n".join(parts))

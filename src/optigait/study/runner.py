@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 import sys
 import time
 from pathlib import Path
 from typing import TextIO
+from urllib.parse import urlsplit
 
 from ..atomic import write_text
 from ..model import Model
 from .config import StudyConfig
-from .tasks import plan, run_task, variant_folder
+from .tasks import Task, finished_earlier, plan, run_task, variant_folder
 
 STUDY_FILE = "study.json"
 
@@ -54,12 +56,28 @@ def create_folder(folder: Path, record: dict) -> None:
     write_text(folder / STUDY_FILE, json.dumps(record, indent=2) + "\n")
 
 
+def check_scheduler(scheduler: str) -> None:
+    """Raise StudyError at once when nothing listens at a tcp:// scheduler address: Dask's
+    client would retry a refused connection until its timeout before saying so."""
+    url = urlsplit(scheduler if "://" in scheduler else f"tcp://{scheduler}")
+    if url.scheme != "tcp" or url.hostname is None or url.port is None:
+        return  # another transport: left to Dask's client
+    try:
+        socket.create_connection((url.hostname, url.port), timeout=SCHEDULER_TIMEOUT_S).close()
+    except OSError as exc:
+        raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
+
+
+SCHEDULER_TIMEOUT_S = 10.0
+
+
 def _client(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
     if scheduler:
+        check_scheduler(scheduler)
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S:g}s"), None
         except (OSError, TimeoutError) as exc:
             raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
     n = workers or os.cpu_count() or 1
@@ -82,33 +100,47 @@ def run_study(
     workers: int | None = None,
     stream: TextIO = sys.stdout,
 ) -> list[dict]:
-    """Run every task not yet finished; return the metadata of all tasks in plan order."""
+    """Run every task not yet finished; return the metadata of all tasks in plan order. The
+    finished ones are reported first; workers start only when something is left to solve."""
     from distributed import as_completed
 
     folder = Path(folder)
     record = check_folder(folder, config)
     tasks = [t for v in config.variant_names for t in plan(config, v)]
-    client, cluster = _client(scheduler, workers)  # an unreachable scheduler: nothing is written yet
+    where = {v: variant_folder(folder, config, v).resolve() for v in config.variant_names}
+    earlier = {}
+    if record is None:  # an existing study folder: what it holds already
+        earlier = {t.key: m for t in tasks if (m := finished_earlier(t, where[t.variant], config)) is not None}
+    todo = [t for t in tasks if t.key not in earlier]
+    client, cluster = _client(scheduler, workers) if todo else (None, None)  # unreachable: nothing written yet
     t0 = time.perf_counter()
+    if record is not None:
+        create_folder(folder, record)
+
+    results = {}
+
+    def report(task: Task, meta: dict) -> None:
+        results[task.key] = meta
+        label = task.key if config.variants else task.id
+        stream.write(_line(label, meta) + f"   {_bar(len(results), len(tasks))}  {time.perf_counter() - t0:.0f} s\n")
+        stream.flush()
+
+    for task in tasks:
+        if task.key in earlier:
+            report(task, earlier[task.key])
+    if not todo:
+        return [results[t.key] for t in tasks]
     try:
-        if record is not None:
-            create_folder(folder, record)
         futures = {}
-        for task in tasks:
-            deps = [futures[f"{task.variant}/{d}"] for d in task.depends]
-            where = str(variant_folder(folder, config, task.variant).resolve())
+        for task in todo:
+            deps = [futures[key] for d in task.depends if (key := f"{task.variant}/{d}") in futures]
             futures[task.key] = client.submit(
-                run_task, task, where, config.to_dict(), *deps,
+                run_task, task, str(where[task.variant]), config.to_dict(), *deps,
                 key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0,
             )
-        ids = {f.key: tid for tid, f in futures.items()}
-        results = {}
+        by_key = {futures[t.key].key: t for t in todo}
         for fut in as_completed(list(futures.values())):
-            meta = fut.result()
-            tid = ids[fut.key]
-            results[tid] = meta
-            stream.write(_line(tid if config.variants else tid.split("/", 1)[1], meta) + f"   {_bar(len(results), len(tasks))}  {time.perf_counter() - t0:.0f} s\n")
-            stream.flush()
+            report(by_key[fut.key], fut.result())
     finally:
         client.close()
         if cluster is not None:

@@ -14,11 +14,12 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..atomic import atomic_file, write_text
+from ..atomic import write_text
+from ..plots.save import save_figure
 from . import html as html_parts
 from . import report_text
 from .config import StudyConfig
-from .report import _png, build_report
+from .report import build_report
 from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2, write_rows
 from .tasks import VARIANTS, variant_folder
 
@@ -139,9 +140,7 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
     fig = dependence_figure(rows, config.costs)
     figures = folder / "figures"
     figures.mkdir(exist_ok=True)
-    for ext in ("png", "svg"):
-        with atomic_file(figures / f"variants_dependence.{ext}", suffix=f".{ext}") as tmp:
-            fig.savefig(tmp, dpi=90)
+    save_figure(fig, figures / "variants_dependence", ("png", "svg"))
     overrides = [{"variant": v.name, "overrides": "; ".join(f"{o.path} = {o.text}" for o in v.overrides), "description": v.description}
                  for v in config.variants]
     links = "".join(
@@ -162,7 +161,7 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
         "<h2>Variants</h2>" + html_parts.table(overrides, report_text.OVERRIDE_COLUMNS) if overrides else "",
         "<h2>What the finding depends on</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows, corr, config)) + "</ul>",
         html_parts.table(rows, report_text.VARIANT_COLUMNS),
-        html_parts.figure(_png(fig), caption),
+        html_parts.figure((figures / "variants_dependence.png").read_bytes(), caption),
         f"<h2>Each variant's own report</h2><ul>{links}</ul>",
         "</body></html>",
     ]

@@ -10,13 +10,13 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..atomic import atomic_file, write_text
+from ..atomic import write_text
 from ..model.variants import BASELINE
 from ..results.solution import META_FILE
+from ..plots.save import save_figure
 from . import html as html_parts
 from . import report_text
 from .config import StudyConfig
-from .report import _png
 from .summary import _metrics, write_rows
 from .tasks import plan, task_folder
 
@@ -124,9 +124,7 @@ def build_sweep_report(folder: str | Path, config: StudyConfig, wall_time_s: flo
     write_rows(folder / "speeds.csv", rows, COLUMNS)
     fig = speed_figure(rows)
     (folder / "figures").mkdir(exist_ok=True)
-    for ext in ("png", "pdf"):
-        with atomic_file(folder / "figures" / f"speed_dependence.{ext}", suffix=f".{ext}") as tmp:
-            fig.savefig(tmp, dpi=90)
+    save_figure(fig, folder / "figures" / "speed_dependence", ("png", "pdf"))
     timing = f"<p>Sweep wall time {wall_time_s:.0f} s.</p>" if wall_time_s else ""
     caption = (
         "Gait measures of each cost's solution against walking speed. Each speed was solved from its neighbour's solution "
@@ -142,7 +140,7 @@ def build_sweep_report(folder: str | Path, config: StudyConfig, wall_time_s: flo
         timing,
         "<h2>Speed dependence</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows)) + "</ul>",
         html_parts.table(rows, HEADERS),
-        html_parts.figure(_png(fig), caption),
+        html_parts.figure((folder / "figures" / "speed_dependence.png").read_bytes(), caption),
         "</body></html>",
     ]
     return write_text(folder / "report.html", "\n".join(parts))

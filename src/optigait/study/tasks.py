@@ -123,6 +123,13 @@ def finished(study: Path, task: Task, digest: str) -> dict | None:
     return meta if meta.get("task", {}).get("digest") == digest else None
 
 
+def finished_earlier(task: Task, study: Path, config: StudyConfig) -> dict | None:
+    """The saved metadata of ``task`` (marked skipped) when ``study`` (its variant folder)
+    holds its solve made with this configuration and model, else None."""
+    done = finished(Path(study), task, task.digest(config, config.model(task.variant).params.digest()))
+    return None if done is None else dict(done, skipped=True)
+
+
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
@@ -134,7 +141,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     model = config.model(task.variant)
     digest = task.digest(config, model.params.digest())
     done = finished(Path(study), task, digest)
-    if done is not None:
+    if done is not None:  # finished since the study looked (another run of it)
         return dict(done, skipped=True)
     folder = task_folder(Path(study), task.id)
     settings = task_settings(config, task)

@@ -1,6 +1,7 @@
 """The study through the real Dask path, on a coarse mesh with two costs."""
 
 import csv
+import io
 import json
 import os
 import shutil
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
+from optigait.study import runner
 from optigait.study.runner import prepare_folder
 from optigait.study.tests.commands import SETTINGS, SMALL, rows, seed, study
 
@@ -56,10 +58,14 @@ def test_report_only_rebuilds_from_saved_solves(small):
     assert r.returncode == 0 and (out / "report.html").is_file()
 
 
-def test_rerun_skips_finished_solves(small):
+def test_rerun_skips_finished_solves(small, monkeypatch):
     r = study("--config", str(small["cfg"]), "--out", str(small["out"]), "--workers", "2")
     assert r.returncode == 0
     assert r.stdout.count("finished earlier") == 4
+    # nothing left to solve: no workers are started for it
+    monkeypatch.setattr(runner, "_client", lambda *a: pytest.fail("workers started for a finished study"))
+    metas = runner.run_study(config_from_dict(tomllib.loads(SMALL)), small["out"], stream=io.StringIO())
+    assert len(metas) == 4 and all(m["skipped"] for m in metas)
 
 
 def test_killed_study_resumes_with_the_same_results(small):
@@ -93,6 +99,19 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _wait_for(port: int, timeout_s: float = 30.0) -> None:
+    """Until the scheduler listens on ``port``."""
+    end = time.monotonic() + timeout_s
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+            return
+        except OSError:
+            if time.monotonic() > end:
+                raise
+            time.sleep(0.2)
+
+
 def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
     """Tracking and J2 are taken from the small study (same settings); the failing solve
     runs on the external workers."""
@@ -103,8 +122,8 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
     procs = [subprocess.Popen(dask + ["--host", "127.0.0.1", "--port", str(port), "--dashboard-address", ":0"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]
     try:
-        time.sleep(3)
-        for _ in range(2):
+        _wait_for(port)
+        for _ in range(1):  # the one task left (the failing solve) needs one worker
             procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1",
                                            "--dashboard-address", ":0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
         cfg = tmp_path / "failing.toml"
@@ -193,12 +212,12 @@ def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path, sma
     cfg.write_text(VARIANTS)
     out = tmp_path / "run"
     # the baseline's solves are the small study's (same settings, same model): only the
-    # variant is solved here, and killed after its first solve
+    # variant is solved here (one worker: its two solves depend on each other), and killed after its first solve
     prepare_folder(out, config_from_dict(tomllib.loads(VARIANTS)))
     for task in SHARED:
         shutil.copytree(small["out"] / "solves" / task, out / "variants" / "baseline" / "solves" / task)
     p = subprocess.Popen(
-        [sys.executable, "-m", "optigait", "study", "--config", str(cfg), "--out", str(out), "--workers", "2"],
+        [sys.executable, "-m", "optigait", "study", "--config", str(cfg), "--out", str(out), "--workers", "1"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
         env=dict(os.environ, OMP_NUM_THREADS="1"),
     )
@@ -210,7 +229,7 @@ def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path, sma
     p.wait()
     done = [d for d in (out / "variants").glob("*/solves/*") if not d.name.startswith(".")]
     assert len(done) == 3
-    r = study("--config", str(cfg), "--out", str(out), "--workers", "2")
+    r = study("--config", str(cfg), "--out", str(out), "--workers", "1")
     assert r.returncode == 0, r.stderr
     assert r.stdout.count("finished earlier") == len(done)
     with open(out / "variants.csv") as fh:
