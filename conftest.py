@@ -23,7 +23,7 @@ def model():
 # The suite runs on every core (`pytest -n auto --dist loadgroup`, see Makefile). The
 # session-wide solves are the expensive part: each is made once per worker that needs it,
 # so every test that uses one goes to the same worker.
-SHARED_SOLVES = ("small", "solved", "solves", "swept")
+SHARED_SOLVES = ("small", "seeds", "solved", "solves", "swept")
 
 
 def pytest_collection_modifyitems(config, items):

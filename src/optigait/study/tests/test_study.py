@@ -18,11 +18,10 @@ import pytest
 from optigait.study.config import StudyConfigError, config_from_dict
 from optigait.study import runner
 from optigait.study.runner import prepare_folder
-from optigait.study.tests.commands import SETTINGS, SMALL, rows, seed, study
+from optigait.study.tests.commands import SETTINGS, SHARED, SMALL, rows, seed, study
 
 # p = 0.5 does not converge within the iteration limit
 FAILING = SETTINGS + 'costs = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
-SHARED = ("tracking", "J2-from-tracking")  # solved by the small study with the same settings
 
 
 def test_small_study_produces_summary_figures_and_report(small):
@@ -112,9 +111,9 @@ def _wait_for(port: int, timeout_s: float = 30.0) -> None:
             time.sleep(0.2)
 
 
-def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
-    """Tracking and J2 are taken from the small study (same settings); the failing solve
-    runs on the external workers."""
+def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, seeds):
+    """Tracking and J2 are the seeds (the small study's settings); the failing solve runs on
+    the external worker."""
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
@@ -129,7 +128,7 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, small):
         cfg = tmp_path / "failing.toml"
         cfg.write_text(FAILING)
         out = tmp_path / "run"
-        seed(out, FAILING, small["out"], SHARED)
+        seed(out, FAILING, seeds, SHARED)
         r = study("--config", str(cfg), "--out", str(out), "--scheduler", addr, timeout=600)
     finally:
         for p in procs:
@@ -207,15 +206,15 @@ name = "knee-minus5"
 '''
 
 
-def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path, small):
+def test_variant_study_runs_every_variant_and_resumes_after_a_kill(tmp_path, seeds):
     cfg = tmp_path / "variants.toml"
     cfg.write_text(VARIANTS)
     out = tmp_path / "run"
-    # the baseline's solves are the small study's (same settings, same model): only the
+    # the baseline's solves are the seeds (same settings, same model): only the
     # variant is solved here (one worker: its two solves depend on each other), and killed after its first solve
     prepare_folder(out, config_from_dict(tomllib.loads(VARIANTS)))
     for task in SHARED:
-        shutil.copytree(small["out"] / "solves" / task, out / "variants" / "baseline" / "solves" / task)
+        shutil.copytree(seeds / "solves" / task, out / "variants" / "baseline" / "solves" / task)
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(cfg), "--out", str(out), "--workers", "1"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
