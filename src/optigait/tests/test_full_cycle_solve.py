@@ -2,11 +2,13 @@
 the full-cycle problem (feasible, the same objective), a full-cycle solve from it converges no
 worse, and a full-cycle result folder is used as it is by the loader, metrics and export.
 
-The full-cycle solve is not required to stay symmetric: at this coarse mesh (10 intervals per
-half cycle) IPOPT leaves the symmetric optimum for an asymmetric gait with a lower objective
-(measured 2026-12-14: 0.039267 against 0.039364, -0.25 %; from the unfolded solution with the
-right side's excitations +0.05 and the left knee -0.05 rad it ended 0.2 % above it instead),
-so "the symmetry emerges" holds for a solver path, not for the problem (README, Results).
+The full-cycle solve is not required to stay at the unfolded half cycle: at this coarse mesh
+(10 intervals per half cycle, J2 straight from Winter's kinematics) the half-cycle solve ends in
+a poor local optimum (0.0394), and the full-cycle solve from it goes on to lower ones (measured
+2026-12-14: 0.03927 at tolerance 1e-6; 0.00756 at 1e-4, 1085 iterations, a symmetric gait of
+0.70 m steps), so "the full cycle reproduces the half cycle" holds for a solver path, not for
+the problem. What holds for the problem is tested: the unfolded solution is feasible with the
+same objective, and the full-cycle solve ends no higher.
 
 Runtime: about 20 s on one core (J2 at 10 intervals per half cycle: the half cycle from
 Winter's kinematics and the full cycle of 20 intervals from it; the CLI predict of a one-sided
