@@ -12,7 +12,14 @@ from .gait import half_cycles
 from .gait_data import GaitData
 from .winter import winter_data
 
-PENETRATION_GUESS = 0.008  # m, about what ten elements need to carry body weight
+# The hip height at each node is set so that the feet's static vertical contact force equals
+# the data's vertical GRF (both feet; body weight where the data have none): found by bisection
+# over this band about the height that just touches the ground with the lowest sole element.
+# A fixed penetration of the lowest element (8 mm, the earlier guess) let the feet carry only
+# 0.04-0.08 body weights: IPOPT's first step, linearising the cubic contact law at that shallow
+# depth, drove a heel 4 cm deep (15 body weights), and the tracking solve spent ~120 of its
+# ~290 iterations (25 intervals) getting feasible again with the Hessian regularised 1e4-1e7.
+HEIGHT_SEARCH = (-0.06, 0.01)  # m, about the height at which the lowest element touches
 
 
 def data_guess(
@@ -21,8 +28,8 @@ def data_guess(
 ) -> Trajectory:
     """States on the intervals + 1 nodes of the half cycle (``cycle="full"``: of the whole
     cycle, ``duration`` then being its duration) from the data's (default: Winter's) mean joint
-    angles: trunk upright, hip height such that the lowest sole element is PENETRATION_GUESS
-    deep, velocities by periodic central differences, CE lengths in isometric balance at
+    angles: trunk upright, hip height such that the feet carry the data's vertical GRF
+    (``support_height``), velocities by periodic central differences, CE lengths in isometric balance at
     ``activation``; controls equal to that activation."""
     w = data if data is not None else winter_data()
     n = intervals
@@ -34,10 +41,9 @@ def data_guess(
         for j in ("hip", "knee", "ankle"):
             q[:, model.state_index(f"{j}_{side}")] = w.at(f"{j}_{side}", 50.0 * span * tau)
     height = model.state_index("trunk_y")
+    support = vertical_grf(w, 50.0 * span * tau)
     for k in range(n + 1):
-        kin = model.kinematics(q=q[k])
-        lowest = min(float(np.min(np.asarray(kin[f"contact_points_{s}"])[1])) for s in ("r", "l"))
-        q[k, height] = -lowest - PENETRATION_GUESS
+        q[k, height] = support_height(model, q[k], support[k])
     # periodic central differences over the full cycle implied by symmetry: the node before
     # the first is the last but one half a cycle earlier, the one after the last the second
     # half a cycle later (over a full cycle: a whole cycle earlier and later)
@@ -54,6 +60,38 @@ def data_guess(
     x = np.hstack([q, qd, lce, a])
     u = np.full((n, model.nu), activation)
     return Trajectory(x=x, u=u, duration=duration)
+
+
+def vertical_grf(data: GaitData, percent) -> np.ndarray:
+    """Both feet's vertical GRF in the data [body weights] at ``percent`` of the cycle; where
+    the data have no GRF, body weight (its mean over a cycle of level walking)."""
+    names = ("grf_y_r", "grf_y_l")
+    if not all(name in data.mean for name in names):
+        return np.ones(np.shape(percent))
+    return sum(data.at(name, percent) for name in names)
+
+
+def support_height(model: Model, q: np.ndarray, load_bw: float, iterations: int = 50) -> float:
+    """The hip height (trunk_y) at which, in posture ``q`` and at rest, the contact elements of
+    both feet push up with ``load_bw`` body weights. The force falls monotonically with the
+    height, so bisection over HEIGHT_SEARCH about the touching height finds it."""
+    q = np.array(q, dtype=float)
+    height = model.state_index("trunk_y")
+    q[height] = 0.0
+    kin = model.kinematics(q=q)
+    touch = -min(float(np.min(np.asarray(kin[f"contact_points_{s}"])[1])) for s in ("r", "l"))
+    x = np.zeros(model.nx)
+    target = load_bw * model.params.body_weight
+    lo, hi = touch + HEIGHT_SEARCH[0], touch + HEIGHT_SEARCH[1]
+    for _ in range(iterations):
+        x[: model.nq] = q
+        x[height] = 0.5 * (lo + hi)
+        grf = np.asarray(model.ground_reaction(x=x)["grf"]).ravel()
+        if grf[model.grf_index("grf_y_r")] + grf[model.grf_index("grf_y_l")] > target:
+            lo = x[height]  # pushing harder than the load: the hip goes up
+        else:
+            hi = x[height]
+    return 0.5 * (lo + hi)
 
 
 def resample(traj: Trajectory, intervals: int) -> Trajectory:

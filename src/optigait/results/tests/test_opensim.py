@@ -38,8 +38,8 @@ def model():
 @pytest.fixture(scope="module")
 def exported(model, tmp_path_factory):
     """Winter's mean kinematics as a result (20 nodes, no solve): a full range of gait poses,
-    lowered 1 cm so that the lowest sole point is 18 mm deep and stance forces reach body
-    weight size."""
+    lowered 1 cm more than the guess's own height (at which the feet carry the data's vertical
+    GRF), so that stance forces are well above body weight size."""
     g = data_guess(model, 20, SPEED, HALF_CYCLE)
     g.x[:, model.state_index("trunk_y")] -= 0.01
     grf = np.array([np.asarray(model.ground_reaction(x)[0]).ravel() for x in g.x])
