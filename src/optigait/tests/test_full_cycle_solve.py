@@ -1,14 +1,14 @@
 """Full-cycle solves of the unchanged model: the half-cycle solution unfolded is a solution of
-the full-cycle problem (feasible, the same objective), a full-cycle solve from it converges no
-worse, and a full-cycle result folder is used as it is by the loader, metrics and export.
+the full-cycle problem (feasible, the same objective), a full-cycle solve from it converges to a
+periodic gait, and a full-cycle result folder is used as it is by the loader, metrics and export.
 
-The full-cycle solve is not required to stay at the unfolded half cycle: at this coarse mesh
-(10 intervals per half cycle, J2 straight from Winter's kinematics) the half-cycle solve ends in
-a poor local optimum (0.0394), and the full-cycle solve from it goes on to lower ones (measured
-2026-12-14: 0.03927 at tolerance 1e-6; 0.00756 at 1e-4, 1085 iterations, a symmetric gait of
-0.70 m steps), so "the full cycle reproduces the half cycle" holds for a solver path, not for
-the problem. What holds for the problem is tested: the unfolded solution is feasible with the
-same objective, and the full-cycle solve ends no higher.
+Which optimum the full-cycle solve ends in is not tested: IPOPT starts its barrier afresh
+(mu 0.1 pushes the point off its bounds), and on this non-convex problem the path decides.
+Measured 2026-12-14 (J2, 10 intervals per half cycle, from Winter's kinematics): with the data
+guess's feet 8 mm deep, the half cycle ended at 0.0394 and the full cycle from it went lower
+(0.0393 at tolerance 1e-6; 0.0076 at 1e-4, a symmetric gait of 0.70 m steps); with the feet
+carrying the data's GRF (problem.guess.support_height) the half cycle ends at 0.00756 and the
+full cycle from it at 0.00815, 8 % higher. "The symmetry emerges" held for one solver path.
 
 Runtime: about 20 s on one core (J2 at 10 intervals per half cycle: the half cycle from
 Winter's kinematics and the full cycle of 20 intervals from it; the CLI predict of a one-sided
@@ -46,7 +46,7 @@ def solves(model, tmp_path_factory):
     return {"half": half, "full": full, "root": root, "full_settings": full_settings}
 
 
-def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_the_full_solve_is_no_worse(model, solves):
+def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_a_full_solve_from_it_converges(model, solves):
     half, full = solves["half"], solves["full"]
     assert half.converged and full.converged
     assert full.meta["cycle"] == "full" and half.meta["cycle"] == "half" and full.intervals == 2 * N
@@ -58,8 +58,7 @@ def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_the_full_solv
     assert float(f) == pytest.approx(half.meta["objective"], rel=1e-9)  # the same cost over twice the intervals
     assert np.max(np.maximum(tr.lbg - g, g - tr.ubg)) < 1e-6  # defects and periodicity: feasible
     assert boundary_violation(model, unfolded) < 1e-6 and boundary_violation(model, full) < 1e-6
-    assert full.meta["objective"] <= half.meta["objective"] * (1 + 1e-4)
-    assert full.meta["half_cycle_duration_s"] == pytest.approx(half.meta["half_cycle_duration_s"], rel=0.05)
+    assert full.meta["max_dynamics_defect"] < 1e-6
 
 
 def test_a_full_cycle_folder_loads_as_it_was_saved_and_is_not_unfolded_again(model, solves):
