@@ -95,7 +95,7 @@ def test_ctrl_c_while_the_tracking_guess_is_built_is_clean(tmp_path):
     )
     first = p.stderr.readline()
     assert "solving the tracking problem first" in first, first
-    time.sleep(1.0)  # inside the build of the guess and the NLP (several seconds at 50 nodes)
+    time.sleep(0.3)  # inside the build of the guess and the NLP (about 1.5 s: the guess 0.3-0.5 s, the NLP 1 s)
     p.send_signal(signal.SIGINT)
     rest = p.stderr.read()
     assert p.wait(timeout=60) == 130, rest
