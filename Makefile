@@ -18,7 +18,7 @@ run: $(STAMP)
 	$(VENV)/bin/optigait predict --cost J4 --speed 1.1 --out out/J4
 
 test: $(STAMP)
-	$(PY) -m pytest -q -n auto --dist loadgroup
+	$(PY) -m pytest -q -n auto --dist loadgroup --no-loadscope-reorder
 
 bench: $(STAMP)
 	$(PY) bench/model_eval.py

@@ -20,15 +20,21 @@ def model():
     return Model()
 
 
-# The suite runs on every core (`pytest -n auto --dist loadgroup`, see Makefile). The
-# session-wide solves are the expensive part: each is made once per worker that needs it,
-# so every test that uses one goes to the same worker.
-SHARED_SOLVES = ("small", "seeds", "solved", "solves", "swept")
+# The suite runs on every core (`pytest -n auto --dist loadgroup --no-loadscope-reorder`, see
+# Makefile). The session-wide solves are the expensive part: each is made once per worker that
+# needs it, so every test that uses one goes to the same worker. Their tests run in two lanes of
+# about equal length on one core (solved + seeds: ~130 s; small + solves + swept: ~110 s), queued
+# first; the ~300 short tests (~35 s) fill in after them. Left to xdist, the groups went to
+# whichever worker asked first and one worker could end up with three of them (185 s on 2 cores
+# against 157 s in another run of the same code).
+LANES = {"solved": "lane-a", "seeds": "lane-a", "small": "lane-b", "solves": "lane-b", "swept": "lane-b"}
 
 
 def pytest_collection_modifyitems(config, items):
+    def lane(item) -> str | None:
+        return next((LANES[name] for name in LANES if name in getattr(item, "fixturenames", ())), None)
+
     for item in items:
-        for name in SHARED_SOLVES:
-            if name in getattr(item, "fixturenames", ()):
-                item.add_marker(pytest.mark.xdist_group(name))
-                break
+        if (name := lane(item)) is not None:
+            item.add_marker(pytest.mark.xdist_group(name))
+    items.sort(key=lambda item: lane(item) or "~")  # stable: the lanes first, each in collection order
