@@ -50,87 +50,101 @@ def _block(sparsity: ca.Sparsity, row_index: np.ndarray, col_index: np.ndarray) 
     return row_index[np.asarray(r, dtype=int)], col_index[np.asarray(c, dtype=int)]
 
 
-def interval_derivatives(tr) -> dict[str, ca.Function]:
-    """``grad_f``, ``jac_g`` and ``hess_lag`` for nlpsol, of ``tr.nlp`` (a Transcription)."""
-    o, n = tr.ocp, tr.n
-    nx, nu, nv = o.nx, o.nu, tr.n_variables
-    n_par = tr._params.shape[0]
-    nxv = (n + 1) * nx
-    n_path = 0 if o.path is None else o.path.size1_out(0)
-    nb = o.boundary.size1_out(0)
+def _nonzeros(x: ca.SX) -> ca.SX:
+    return ca.vertcat(*x.nonzeros()) if x.nnz() else ca.SX(0, 1)
 
-    # one interval, in the NLP's scaled variables
-    z = ca.SX.sym("z", 2 * nx + nu + 1)
-    pk = ca.SX.sym("p", n_par)
+
+@dataclass(frozen=True)
+class _Pieces:
+    """The derivative functions of one interval (or of the boundary), each returning the
+    nonzeros of its block, and the blocks' sparsity."""
+
+    hess: ca.Function
+    hess_sparsity: ca.Sparsity
+    jac: ca.Function
+    jac_sparsity: ca.Sparsity
+    grad: ca.Function | None = None
+
+
+def _interval(tr) -> _Pieces:
+    """One interval, in the NLP's scaled variables z = (x_k, x_k+1, u_k, T) and parameters p_k:
+    gradient of its objective share, Jacobian of its defects and path constraints, Hessian of
+    sigma f + lambda' c + mu' h (upper triangle)."""
+    o, n, nx, nu = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu
+    n_path = 0 if o.path is None else o.path.size1_out(0)
+    z, pk = ca.SX.sym("z", 2 * nx + nu + 1), ca.SX.sym("p", tr._params.shape[0])
     xa, xb = z[:nx] * ca.DM(o.x_scale), z[nx : 2 * nx] * ca.DM(o.x_scale)
     u, duration = z[2 * nx : 2 * nx + nu], z[-1] * tr._t_scale
     xe = tr.evaluation_state(xa, xb)
     xdot = (xb - xa) / (duration / n)
     cost = _sx(o.stage_cost)
-    terms = cost(xe, xdot, u, pk) if cost.n_in() == 4 else cost(xe, u, pk)
-    f = ca.sum1(terms) / n
-    c = _sx(o.dynamics)(xe, xdot, u) / ca.DM(o.residual_scale)
-    c_path = _sx(o.path)(xe) if n_path else ca.SX(0, 1)
-    sigma, lam, mu = ca.SX.sym("sigma"), ca.SX.sym("lam", nx), ca.SX.sym("mu", n_path)
-    h_int = ca.triu(ca.hessian(sigma * f + ca.dot(lam, c) + ca.dot(mu, c_path), z)[0])
-    j_int = ca.jacobian(ca.vertcat(c, c_path), z)
-    g_int = ca.gradient(f, z)
-    hk = ca.Function("hk", [z, pk, sigma, lam, mu], [ca.vertcat(*h_int.nonzeros()) if h_int.nnz() else ca.SX(0, 1)])
-    jk = ca.Function("jk", [z, pk], [ca.vertcat(*j_int.nonzeros())])
-    gk = ca.Function("gk", [z, pk], [ca.densify(g_int)])
+    f = ca.sum1(cost(xe, xdot, u, pk) if cost.n_in() == 4 else cost(xe, u, pk)) / n
+    c = ca.vertcat(_sx(o.dynamics)(xe, xdot, u) / ca.DM(o.residual_scale), _sx(o.path)(xe) if n_path else ca.SX(0, 1))
+    sigma, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", nx + n_path)
+    h = ca.triu(ca.hessian(sigma * f + ca.dot(lam, c), z)[0])
+    j = ca.jacobian(c, z)
+    return _Pieces(
+        ca.Function("hk", [z, pk, sigma, lam], [_nonzeros(h)]), h.sparsity(),
+        ca.Function("jk", [z, pk], [_nonzeros(j)]), j.sparsity(),
+        ca.Function("gk", [z, pk], [ca.densify(ca.gradient(f, z))]),
+    )
 
-    # the boundary, on (x_0, x_N, T)
-    zb = ca.SX.sym("zb", 2 * nx + 1)
-    lam_b = ca.SX.sym("lam_b", nb)
+
+def _boundary(tr) -> _Pieces:
+    """The boundary constraint on zb = (x_0, x_N, T): Jacobian, Hessian of lambda_b' b."""
+    o, nx = tr.ocp, tr.ocp.nx
+    zb, lam = ca.SX.sym("zb", 2 * nx + 1), ca.SX.sym("lam_b", o.boundary.size1_out(0))
     b = _sx(o.boundary)(zb[:nx] * ca.DM(o.x_scale), zb[nx : 2 * nx] * ca.DM(o.x_scale), zb[-1] * tr._t_scale)
-    h_b = ca.triu(ca.hessian(ca.dot(lam_b, b), zb)[0])
-    j_b = ca.jacobian(b, zb)
-    hb = ca.Function("hb", [zb, lam_b], [ca.vertcat(*h_b.nonzeros()) if h_b.nnz() else ca.SX(0, 1)])
-    jb = ca.Function("jb", [zb], [ca.vertcat(*j_b.nonzeros()) if j_b.nnz() else ca.SX(0, 1)])
+    h, j = ca.triu(ca.hessian(ca.dot(lam, b), zb)[0]), ca.jacobian(b, zb)
+    return _Pieces(ca.Function("hb", [zb, lam], [_nonzeros(h)]), h.sparsity(), ca.Function("jb", [zb], [_nonzeros(j)]), j.sparsity())
 
-    # which NLP variables and constraint rows each block belongs to (increasing indices)
+
+def _scatters(tr, k_: _Pieces, b_: _Pieces) -> tuple[_Scatter, _Scatter, _Scatter]:
+    """Where the blocks go: the NLP variables and constraint rows of each interval and of the
+    boundary (increasing indices, so an upper triangle stays one)."""
+    o, n, nx, nu, nv = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu, tr.n_variables
+    nxv, nb = (n + 1) * nx, o.boundary.size1_out(0)
+    n_path = 0 if o.path is None else o.path.size1_out(0)
+
     def columns(k: int) -> np.ndarray:
         return np.concatenate([np.arange(k * nx, (k + 2) * nx), nxv + k * nu + np.arange(nu), [nv - 1]])
 
-    boundary_cols = np.concatenate([np.arange(nx), n * nx + np.arange(nx), [nv - 1]])
-
-    def constraint_rows(k: int) -> np.ndarray:
+    def rows(k: int) -> np.ndarray:
         return np.concatenate([k * nx + np.arange(nx), n * nx + nb + k * n_path + np.arange(n_path)])
 
-    h_rows, h_cols, j_rows, j_cols, g_rows = [], [], [], [], []
-    for k in range(n):
-        r, cc = _block(h_int.sparsity(), columns(k), columns(k))
-        h_rows.append(r), h_cols.append(cc)
-        r, cc = _block(j_int.sparsity(), constraint_rows(k), columns(k))
-        j_rows.append(r), j_cols.append(cc)
-        g_rows.append(columns(k))
-    r, cc = _block(h_b.sparsity(), boundary_cols, boundary_cols)
-    h_rows.append(r), h_cols.append(cc)
-    r, cc = _block(j_b.sparsity(), n * nx + np.arange(nb), boundary_cols)
-    j_rows.append(r), j_cols.append(cc)
+    ends = np.concatenate([np.arange(nx), n * nx + np.arange(nx), [nv - 1]])
+    hess = [_block(k_.hess_sparsity, columns(k), columns(k)) for k in range(n)] + [_block(b_.hess_sparsity, ends, ends)]
+    jac = [_block(k_.jac_sparsity, rows(k), columns(k)) for k in range(n)] + [_block(b_.jac_sparsity, n * nx + np.arange(nb), ends)]
+    grad = np.concatenate([columns(k) for k in range(n)])
     ng = n * nx + nb + n * n_path
-    hess = _Scatter((nv, nv), np.concatenate(h_rows), np.concatenate(h_cols))
-    jac = _Scatter((ng, nv), np.concatenate(j_rows), np.concatenate(j_cols))
-    grad = _Scatter((nv, 1), np.concatenate(g_rows), np.zeros(n * len(columns(0)), dtype=int))
+    return (
+        _Scatter((nv, nv), np.concatenate([r for r, _ in hess]), np.concatenate([c for _, c in hess])),
+        _Scatter((ng, nv), np.concatenate([r for r, _ in jac]), np.concatenate([c for _, c in jac])),
+        _Scatter((nv, 1), grad, np.zeros(grad.size, dtype=int)),
+    )
 
-    # the NLP's symbols, cut into the intervals' inputs
+
+def interval_derivatives(tr) -> dict[str, ca.Function]:
+    """``grad_f``, ``jac_g`` and ``hess_lag`` for nlpsol, of ``tr.nlp`` (a Transcription)."""
+    o, n, nx, nu = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu
+    nxv, nb = (n + 1) * nx, o.boundary.size1_out(0)
+    n_path = 0 if o.path is None else o.path.size1_out(0)
+    k_, b_ = _interval(tr), _boundary(tr)
+    hess, jac, grad = _scatters(tr, k_, b_)
+    # the NLP's symbols, cut into the intervals' inputs (lam_g: defects, boundary, path)
     w, p = tr.nlp["x"], tr.nlp["p"]
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", tr.lbg.size)
     xs = ca.reshape(w[:nxv], nx, n + 1)
     Z = ca.vertcat(xs[:, :-1], xs[:, 1:], ca.reshape(w[nxv : nxv + n * nu], nu, n), ca.repmat(w[-1], 1, n))
-    P = ca.reshape(p, n_par, n)
-    Zb = ca.vertcat(xs[:, 0], xs[:, -1], w[-1])
-    LAM = ca.reshape(lam_g[: n * nx], nx, n)
-    MU = ca.reshape(lam_g[n * nx + nb :], n_path, n)
-    LAMB = lam_g[n * nx : n * nx + nb]
-    f_nlp, g_nlp = tr.nlp["f"], tr.nlp["g"]
-
-    h_nz = ca.vertcat(ca.vec(hk.map(n)(Z, P, ca.repmat(lam_f, 1, n), LAM, MU)), hb(Zb, LAMB))
-    j_nz = ca.vertcat(ca.vec(jk.map(n)(Z, P)), jb(Zb))
-    g_nz = ca.vec(gk.map(n)(Z, P))
+    P = ca.reshape(p, tr._params.shape[0], n)
+    LAM = ca.vertcat(ca.reshape(lam_g[: n * nx], nx, n), ca.reshape(lam_g[n * nx + nb :], n_path, n))
+    Zb, LAMB = ca.vertcat(xs[:, 0], xs[:, -1], w[-1]), lam_g[n * nx : n * nx + nb]
+    h_nz = ca.vertcat(ca.vec(k_.hess.map(n)(Z, P, ca.repmat(lam_f, 1, n), LAM)), b_.hess(Zb, LAMB))
+    j_nz = ca.vertcat(ca.vec(k_.jac.map(n)(Z, P)), b_.jac(Zb))
+    g_nz = ca.vec(k_.grad.map(n)(Z, P))
     return {
-        "grad_f": ca.Function("nlp_grad_f", [w, p], [f_nlp, grad.place(g_nz, dense=True)], ["x", "p"], ["f", "grad_f_x"]),
-        "jac_g": ca.Function("nlp_jac_g", [w, p], [g_nlp, jac.place(j_nz)], ["x", "p"], ["g", "jac_g_x"]),
+        "grad_f": ca.Function("nlp_grad_f", [w, p], [tr.nlp["f"], grad.place(g_nz, dense=True)], ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [w, p], [tr.nlp["g"], jac.place(j_nz)], ["x", "p"], ["g", "jac_g_x"]),
         "hess_lag": ca.Function(
             "nlp_hess_l", [w, p, lam_f, lam_g], [hess.place(h_nz)], ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]
         ),
