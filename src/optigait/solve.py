@@ -355,15 +355,20 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
     t0 = time.perf_counter()
     digest = nlp_digest(transcription) if reuse else None
     digest_time = time.perf_counter() - t0
+    # the pass after the last allowed re-scaling runs to IPOPT's own verdict: a solve never
+    # ends on the stop that asks for a re-scaling (User_Requested_Stop)
+    def fall(n_passes: int) -> float | None:
+        return RESCALE_FALL if rescale and n_passes < MAX_RESCALES else None
+
     first, functions = _ipopt_pass(
-        transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None, rescale_below=RESCALE_FALL if rescale else None,
+        transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None, rescale_below=fall(0),
     )
     first.build_time_s += digest_time
     if reuse:
         _remember(digest, functions)
     passes = [first]
-    while passes[-1].rescaled and len(passes) <= MAX_RESCALES:
-        passes.append(_warm_pass(transcription, passes[-1], opts, progress, f"{label}re-scaled {len(passes)} ", plain_interval_s, functions, RESCALE_FALL))
+    while passes[-1].rescaled:
+        passes.append(_warm_pass(transcription, passes[-1], opts, progress, f"{label}re-scaled {len(passes)} ", plain_interval_s, functions, fall(len(passes))))
     change = float("nan")
     confirmed_from = len(passes)
     while objective_rtol is not None and passes[-1].success and len(passes) - confirmed_from < MAX_RESTARTS:
