@@ -182,7 +182,7 @@ def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict |
     state = "converged" if m["converged"] else "NOT CONVERGED"
     summary = (
         f"{m['kind']} {state}: {m['status']}; objective {m['objective']:.6g}; {m['iterations']} iterations; "
-        f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s); {_cycle_words(m)} "
+        f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s){_coarse_words(m)}; {_cycle_words(m)} "
         f"at {m['speed_m_s']} m/s"
     )
     print(summary, file=sys.stderr if args.json else sys.stdout)
@@ -191,6 +191,12 @@ def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict |
     if args.json:
         sys.stdout.write((out / META_FILE).read_text())
     return 0 if m["converged"] else 1
+
+
+def _coarse_words(meta: dict) -> str:
+    """The coarse tracking pass a solution started from, if any (pipeline.track)."""
+    c = meta.get("coarse_tracking")
+    return "" if not c else f", after {c['iterations']} iterations and {c['solve_time_s']:.1f} s on {c['nodes']} intervals"
 
 
 def _cycle_words(meta: dict) -> str:
