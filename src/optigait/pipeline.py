@@ -184,7 +184,7 @@ def track(
                 guess = guess_from_solution(coarse, s, model)
                 check_interrupt()
                 sol = solve_gait(model, cost, s, guess, progress=progress, label="track ", kind="track",
-                                 guess_description=f"{coarse.meta['guess']}, solved first on {coarse.intervals // coarse.half_cycles} intervals")
+                                 guess_description=f"{coarse.meta['guess']}, solved first on {COARSE_TRACKING_INTERVALS} intervals")
             sol.meta["coarse_tracking"] = {k: coarse.meta[k] for k in ("iterations", "objective", "solve_time_s", "build_time_s", "nodes")}
             return sol
     return _track_from_data(model, s, w, cost, progress, "track ")

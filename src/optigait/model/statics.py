@@ -117,8 +117,11 @@ class IsometricSolver:
         self._residual = ca.Function("isometric_balance", [lce, par], [res])
 
     def lce(self, q, a, iterations: int = 64) -> np.ndarray:
-        """Balanced CE lengths (n_muscles,) at one pose ``q`` and activation ``a``."""
-        return self.lce_many(np.asarray(q, dtype=float)[None, :], a, iterations)[0]
+        """Balanced CE lengths (n_muscles,) at one pose ``q`` and activation ``a``; ``slack``
+        (n_muscles,) then tells which were slack."""
+        lce = self.lce_many(np.asarray(q, dtype=float)[None, :], a, iterations)[0]
+        self.slack = self.slack[0]
+        return lce
 
     def lce_many(self, q, a, iterations: int = 64) -> np.ndarray:
         """Balanced CE lengths (N, n_muscles) at N poses (rows of ``q``) and activations (a
@@ -145,12 +148,14 @@ class IsometricSolver:
             lo = np.where(same, mid, lo)
             r_lo = np.where(same, r_mid, r_lo)
             hi = np.where(same, hi, mid)
-        self.slack = slack.T[0] if q.shape[0] == 1 else slack.T
+        self.slack = slack.T
         return (0.5 * (lo + hi)).T
 
     def state(self, q, a) -> np.ndarray:
-        """The full state: q, zero velocities, balanced lce, activation a."""
-        return self.states(np.asarray(q, dtype=float)[None, :], a)[0]
+        """The full state: q, zero velocities, balanced lce, activation a; ``slack`` as ``lce``."""
+        x = self.states(np.asarray(q, dtype=float)[None, :], a)[0]
+        self.slack = self.slack[0]
+        return x
 
     def states(self, q, a) -> np.ndarray:
         """Full states (N, nx) at N poses: zero velocities, balanced lce, activations ``a``

@@ -91,9 +91,7 @@ def make_figures(model: Model, folder: Path, sols: dict) -> dict[str, Path]:
     }
     out = Path(folder) / "figures"
     out.mkdir(exist_ok=True)
-    for name, fig in figs.items():
-        save_figure(fig, out / name, ("png", "svg"))
-    return {name: out / f"{name}.png" for name in figs}
+    return {name: save_figure(fig, out / name, ("png", "svg"))["png"] for name, fig in figs.items()}
 
 
 def comparison(rows: list[dict]) -> list[str]:

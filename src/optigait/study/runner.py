@@ -56,6 +56,9 @@ def create_folder(folder: Path, record: dict) -> None:
     write_text(folder / STUDY_FILE, json.dumps(record, indent=2) + "\n")
 
 
+SCHEDULER_TIMEOUT_S = 10.0
+
+
 def check_scheduler(scheduler: str) -> None:
     """Raise StudyError at once when nothing listens at a tcp:// scheduler address: Dask's
     client would retry a refused connection until its timeout before saying so."""
@@ -67,8 +70,6 @@ def check_scheduler(scheduler: str) -> None:
     except OSError as exc:
         raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
 
-
-SCHEDULER_TIMEOUT_S = 10.0
 
 
 def _client(scheduler: str | None, workers: int | None):

@@ -140,7 +140,7 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
     fig = dependence_figure(rows, config.costs)
     figures = folder / "figures"
     figures.mkdir(exist_ok=True)
-    save_figure(fig, figures / "variants_dependence", ("png", "svg"))
+    png = save_figure(fig, figures / "variants_dependence", ("png", "svg"))["png"]
     overrides = [{"variant": v.name, "overrides": "; ".join(f"{o.path} = {o.text}" for o in v.overrides), "description": v.description}
                  for v in config.variants]
     links = "".join(
@@ -161,7 +161,7 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
         "<h2>Variants</h2>" + html_parts.table(overrides, report_text.OVERRIDE_COLUMNS) if overrides else "",
         "<h2>What the finding depends on</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows, corr, config)) + "</ul>",
         html_parts.table(rows, report_text.VARIANT_COLUMNS),
-        html_parts.figure((figures / "variants_dependence.png").read_bytes(), caption),
+        html_parts.figure(png.read_bytes(), caption),
         f"<h2>Each variant's own report</h2><ul>{links}</ul>",
         "</body></html>",
     ]

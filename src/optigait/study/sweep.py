@@ -124,7 +124,7 @@ def build_sweep_report(folder: str | Path, config: StudyConfig, wall_time_s: flo
     write_rows(folder / "speeds.csv", rows, COLUMNS)
     fig = speed_figure(rows)
     (folder / "figures").mkdir(exist_ok=True)
-    save_figure(fig, folder / "figures" / "speed_dependence", ("png", "pdf"))
+    png = save_figure(fig, folder / "figures" / "speed_dependence", ("png", "pdf"))["png"]
     timing = f"<p>Sweep wall time {wall_time_s:.0f} s.</p>" if wall_time_s else ""
     caption = (
         "Gait measures of each cost's solution against walking speed. Each speed was solved from its neighbour's solution "
@@ -140,7 +140,7 @@ def build_sweep_report(folder: str | Path, config: StudyConfig, wall_time_s: flo
         timing,
         "<h2>Speed dependence</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows)) + "</ul>",
         html_parts.table(rows, HEADERS),
-        html_parts.figure((folder / "figures" / "speed_dependence.png").read_bytes(), caption),
+        html_parts.figure(png.read_bytes(), caption),
         "</body></html>",
     ]
     return write_text(folder / "report.html", "\n".join(parts))

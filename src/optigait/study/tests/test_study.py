@@ -122,9 +122,9 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, seeds):
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]
     try:
         _wait_for(port)
-        for _ in range(1):  # the one task left (the failing solve) needs one worker
-            procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1",
-                                           "--dashboard-address", ":0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
+        # the one task left (the failing solve) needs one worker
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1",
+                                       "--dashboard-address", ":0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
         cfg = tmp_path / "failing.toml"
         cfg.write_text(FAILING)
         out = tmp_path / "run"
