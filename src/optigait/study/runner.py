@@ -14,7 +14,7 @@ from urllib.parse import urlsplit
 from ..atomic import write_text
 from ..model import Model
 from .config import StudyConfig
-from .tasks import Task, finished_earlier, plan, run_task, variant_folder
+from .tasks import Task, finished_earlier, plan, priorities, run_task, variant_folder
 
 STUDY_FILE = "study.json"
 
@@ -132,12 +132,12 @@ def run_study(
     if not todo:
         return [results[t.key] for t in tasks]
     try:
-        futures = {}
+        futures, priority = {}, priorities(tasks)
         for task in todo:
             deps = [futures[key] for d in task.depends if (key := f"{task.variant}/{d}") in futures]
             futures[task.key] = client.submit(
                 run_task, task, str(where[task.variant]), config.to_dict(), *deps,
-                key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0,
+                key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0, priority=priority[task.key],
             )
         by_key = {futures[t.key].key: t for t in todo}
         for fut in as_completed(list(futures.values())):

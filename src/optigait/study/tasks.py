@@ -77,6 +77,19 @@ def plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
     return tasks
 
 
+def priorities(tasks: list[Task]) -> dict[str, int]:
+    """How many tasks wait, directly or through others, for each task (by key). Run first,
+    the tasks others start from keep both workers busy: left to Dask's own order, the paper's
+    study ran J2 from tracking, the guess of seven solves, as the eighth of nine ready ones."""
+    waiting: dict[str, set[str]] = {t.key: set() for t in tasks}
+    for t in reversed(tasks):  # a plan lists every task after the ones it starts from
+        for d in t.depends:
+            key = f"{t.variant}/{d}"
+            if key in waiting:
+                waiting[key] |= {t.key} | waiting[t.key]
+    return {key: len(after) for key, after in waiting.items()}
+
+
 def sweep_plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
     """Tracking, then per cost a chain over the speeds in dependency order: the speed closest
     to the tracking solution's from it, every other speed from its neighbour towards that one.

@@ -189,10 +189,14 @@ def test_defaults_are_the_papers_protocol():
     s = c.settings()
     assert s.speed == 1.1 and s.nodes == 50 and s.scheme == "euler" and c.first == "J2"
     assert c.costs == ("J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8") and c.guesses == ("tracking", "J2")
-    from optigait.study.tasks import plan
+    from optigait.study.tasks import plan, priorities
 
     tasks = plan(c)
     assert len(tasks) == 2 + 7 * 2  # tracking, J2, and the other seven costs from two guesses
+    # the guesses run before what starts from them: tracking before all, J2 before its seven
+    priority = priorities(tasks)
+    assert priority["baseline/tracking"] == 15 and priority["baseline/J2-from-tracking"] == 7
+    assert {p for k, p in priority.items() if k not in ("baseline/tracking", "baseline/J2-from-tracking")} == {0}
     with pytest.raises(StudyConfigError, match="custom.name"):
         config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
 

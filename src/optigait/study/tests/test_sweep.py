@@ -12,7 +12,7 @@ import pytest
 
 from optigait.study.config import StudyConfigError, config_from_dict
 from optigait.study.speeds import SpeedsError, continuation, parse_speeds
-from optigait.study.tasks import plan
+from optigait.study.tasks import plan, priorities
 
 # the study tests' solve settings at 15 intervals: tracking, 1.3 m/s and 1.2 m/s converge in
 # 254, 137 and 121 iterations (about 30 s with the local cluster's start)
@@ -52,6 +52,7 @@ def test_study_key_plans_a_chain_per_cost():
         ("J2-at-1.40", "tracking"), ("J2-at-1.20", "J2-at-1.40"), ("J2-at-1.00", "J2-at-1.20"),
         ("J4-at-1.40", "tracking"), ("J4-at-1.20", "J4-at-1.40"), ("J4-at-1.00", "J4-at-1.20"),
     ]
+    assert [priorities(tasks)[t.key] for t in tasks] == [6, 2, 1, 0, 2, 1, 0]  # a chain runs from its start
     assert config_from_dict(c.to_dict()).digest() == c.digest()  # study.json's record reads back
     assert config_from_dict({"speeds": [1.0, 1.2, 1.4], "costs": ["J2", "J4"], "nodes": 15}).digest() == c.digest()
 
