@@ -8,6 +8,11 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# Compiling the interval derivatives (optigait/compiled.py) pays once per model, cost family and
+# mesh (~8 s) and saves ~1-3 s per solve of it; the suite builds dozens of NLPs a solve or two
+# each, so it runs in CasADi's virtual machine (the same values to the bit) and
+# optigait/tests/test_compiled.py switches compiling on for itself.
+os.environ.setdefault("OPTIGAIT_COMPILE", "0")
 
 import pytest
 

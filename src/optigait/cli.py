@@ -235,7 +235,8 @@ def _gait_data(args: argparse.Namespace, model, speed: float | None):
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
-    from .pipeline import cache_dir, cached_tracking, guess_from_solution, guess_note, solve_gait
+    from .cache import cache_dir
+    from .pipeline import cached_tracking, guess_from_solution, guess_note, solve_gait
 
     from .problem.costs import CostError
     from .problem.gait import check_max_grf

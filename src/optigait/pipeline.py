@@ -4,7 +4,6 @@ turn the numbers back into a self-describing Solution. Used by the CLI and the s
 from __future__ import annotations
 
 import dataclasses
-import os
 import platform
 import sys
 from dataclasses import dataclass
@@ -16,6 +15,7 @@ import numpy as np
 import scipy
 
 from . import __version__
+from .cache import cache_dir
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
 from .problem.gait import GaitProblem, choose_cycle, half_cycles
@@ -199,11 +199,6 @@ def _track_from_data(model: Model, s: Settings, w: GaitData, cost, progress, lab
         guess = data_guess(model, span * s.nodes, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()
         return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track")
-
-
-def cache_dir() -> Path:
-    root = os.environ.get("OPTIGAIT_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "optigait")
-    return Path(root)
 
 
 def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:

@@ -19,6 +19,7 @@ from typing import TextIO
 import casadi as ca
 import numpy as np
 
+from .compiled import compiled
 from .settings import default
 from .transcription import Trajectory, Transcription
 
@@ -244,10 +245,12 @@ class NLPFunctions:
     derivatives: dict[str, ca.Function]
 
     @classmethod
-    def of(cls, transcription: Transcription) -> "NLPFunctions":
+    def of(cls, transcription: Transcription, progress: TextIO | None = None) -> "NLPFunctions":
+        """Built for ``transcription``, the interval derivatives compiled (see compiled.py);
+        ``progress`` hears of a compile."""
         nlp = transcription.nlp
         oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]).expand()
-        return cls(oracle, transcription.derivatives())
+        return cls(oracle, transcription.derivatives(evaluate=lambda f: compiled(f, progress)))
 
 
 # Reuse is keyed by the NLP's own serialised expression graph, which holds every number the
@@ -282,7 +285,7 @@ def _ipopt_pass(
     # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
     # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0
     solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback, "calc_lam_p": False}
-    functions = functions or NLPFunctions.of(transcription)
+    functions = functions or NLPFunctions.of(transcription, progress)
     solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
     build = time.perf_counter() - t0
     check_interrupt()  # Ctrl-C while the NLP was built: stop before IPOPT starts

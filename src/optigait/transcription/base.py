@@ -166,13 +166,14 @@ class Transcription(ABC):
         hi = self.pack(Trajectory(xu, np.tile(o.u_ub, (n, 1)), o.duration_ub))
         return lo, hi
 
-    def derivatives(self) -> dict[str, ca.Function]:
+    def derivatives(self, evaluate: Callable[[ca.Function], ca.Function] | None = None) -> dict[str, ca.Function]:
         """IPOPT's ``grad_f``, ``jac_g`` and ``hess_lag`` of ``nlp``, differentiated one interval
         at a time (see derivatives.py): the same values as CasADi's own of the whole NLP, in a
-        fraction of the time."""
+        fraction of the time. ``evaluate``: how to evaluate the interval functions (see
+        ``interval_derivatives``)."""
         from .derivatives import interval_derivatives
 
-        return interval_derivatives(self)
+        return interval_derivatives(self, evaluate)
 
     def cost_terms(self, w) -> dict[str, float]:
         vals = np.asarray(self.cost_terms_function(w, self.parameters)).ravel()

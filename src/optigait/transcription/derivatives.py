@@ -15,7 +15,9 @@ milliseconds), mapped over the intervals, and placed by constant 0/1 matrices.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -70,6 +72,8 @@ def _interval(tr) -> _Pieces:
     """One interval, in the NLP's scaled variables z = (x_k, x_k+1, u_k, T) and parameters p_k:
     gradient of its objective share, Jacobian of its defects and path constraints, Hessian of
     sigma f + lambda' c + mu' h (upper triangle)."""
+    # the number of intervals stays a constant: as an input it reorders CasADi's constant
+    # folding in the derivatives, and the results change in the last bits
     o, n, nx, nu = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu
     n_path = 0 if o.path is None else o.path.size1_out(0)
     z, pk = ca.SX.sym("z", 2 * nx + nu + 1), ca.SX.sym("p", tr._params.shape[0])
@@ -124,12 +128,16 @@ def _scatters(tr, k_: _Pieces, b_: _Pieces) -> tuple[_Scatter, _Scatter, _Scatte
     )
 
 
-def interval_derivatives(tr) -> dict[str, ca.Function]:
-    """``grad_f``, ``jac_g`` and ``hess_lag`` for nlpsol, of ``tr.nlp`` (a Transcription)."""
+def interval_derivatives(tr, evaluate: Callable[[ca.Function], ca.Function] | None = None) -> dict[str, ca.Function]:
+    """``grad_f``, ``jac_g`` and ``hess_lag`` for nlpsol, of ``tr.nlp`` (a Transcription).
+    ``evaluate`` turns each interval function into one that computes the same values (a
+    compiled library, say); None keeps them as they are."""
     o, n, nx, nu = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu
     nxv, nb = (n + 1) * nx, o.boundary.size1_out(0)
     n_path = 0 if o.path is None else o.path.size1_out(0)
     k_, b_ = _interval(tr), _boundary(tr)
+    if evaluate is not None:
+        k_ = dataclasses.replace(k_, hess=evaluate(k_.hess), jac=evaluate(k_.jac), grad=evaluate(k_.grad))
     hess, jac, grad = _scatters(tr, k_, b_)
     # the NLP's symbols, cut into the intervals' inputs (lam_g: defects, boundary, path)
     w, p = tr.nlp["x"], tr.nlp["p"]
