@@ -283,8 +283,14 @@ def _ipopt_pass(
         transcription.n_variables, transcription.lbg.size, transcription.lbg, transcription.ubg, progress, label, plain_interval_s, rescale_below
     )
     # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
-    # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0
-    solver_opts = {"ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback, "calc_lam_p": False}
+    # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0.
+    # no_nlp_grad: CasADi's gradient of the Lagrangian serves only calc_lam_p and calc_lam_x
+    # (IPOPT returns the bound multipliers itself); differentiating the expanded NLP for it
+    # took 0.5 s of every pass's 0.55 s set-up
+    solver_opts = {
+        "ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback,
+        "calc_lam_p": False, "no_nlp_grad": True,
+    }
     functions = functions or NLPFunctions.of(transcription, progress)
     solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
     build = time.perf_counter() - t0
