@@ -250,7 +250,7 @@ class NLPFunctions:
         ``progress`` hears of a compile."""
         nlp = transcription.nlp
         oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]).expand()
-        return cls(oracle, transcription.derivatives(evaluate=lambda f: compiled(f, progress)))
+        return cls(oracle, transcription.derivatives(evaluate=lambda functions: compiled(functions, progress)))
 
 
 # Reuse is keyed by the NLP's own serialised expression graph, which holds every number the

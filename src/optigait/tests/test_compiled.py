@@ -2,7 +2,6 @@
 and reused from disk, and the virtual machine when compiling is off or fails. The suite runs
 with compiling off (conftest.py); these tests switch it on with their own cache folder."""
 
-import os
 import shutil
 
 import casadi as ca
@@ -58,12 +57,12 @@ def test_a_library_is_compiled_once_and_loaded_after(compiling):
 def test_off_or_failing_compiler_keeps_the_function(compiling, monkeypatch):
     f = ca.Function("sq", [x := ca.SX.sym("x")], [x * x])
     monkeypatch.setenv(comp.COMPILE_ENV, "0")
-    assert comp.compiled(f) is f and not compiling.exists()
+    assert comp.compiled([f]) == [f] and not compiling.exists()
     monkeypatch.setenv(comp.COMPILE_ENV, "1")
     monkeypatch.setenv(comp.COMPILER_ENV, shutil.which("false"))  # a compiler that always fails
     with pytest.warns(UserWarning, match="virtual machine"):
-        assert comp.compiled(f) is f
+        assert comp.compiled([f])[0] is f
     assert not list(compiling.glob("*.so")) and not [p for p in compiling.iterdir() if p.is_dir()]
     monkeypatch.delenv(comp.COMPILER_ENV)
-    g = comp.compiled(f)
-    assert g is not f and float(g(3.0)) == 9.0 and os.path.exists(next(compiling.glob("sq_*.so")))
+    g, h = comp.compiled([f, f])  # the same function twice: one library
+    assert g is not f and float(g(3.0)) == 9.0 == float(h(3.0)) and len(list(compiling.glob("sq_*.so"))) == 1

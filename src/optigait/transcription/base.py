@@ -166,7 +166,7 @@ class Transcription(ABC):
         hi = self.pack(Trajectory(xu, np.tile(o.u_ub, (n, 1)), o.duration_ub))
         return lo, hi
 
-    def derivatives(self, evaluate: Callable[[ca.Function], ca.Function] | None = None) -> dict[str, ca.Function]:
+    def derivatives(self, evaluate: Callable[[list[ca.Function]], list[ca.Function]] | None = None) -> dict[str, ca.Function]:
         """IPOPT's ``grad_f``, ``jac_g`` and ``hess_lag`` of ``nlp``, differentiated one interval
         at a time (see derivatives.py): the same values as CasADi's own of the whole NLP, in a
         fraction of the time. ``evaluate``: how to evaluate the interval functions (see

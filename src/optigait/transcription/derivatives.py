@@ -128,16 +128,17 @@ def _scatters(tr, k_: _Pieces, b_: _Pieces) -> tuple[_Scatter, _Scatter, _Scatte
     )
 
 
-def interval_derivatives(tr, evaluate: Callable[[ca.Function], ca.Function] | None = None) -> dict[str, ca.Function]:
+def interval_derivatives(tr, evaluate: Callable[[list[ca.Function]], list[ca.Function]] | None = None) -> dict[str, ca.Function]:
     """``grad_f``, ``jac_g`` and ``hess_lag`` for nlpsol, of ``tr.nlp`` (a Transcription).
-    ``evaluate`` turns each interval function into one that computes the same values (a
-    compiled library, say); None keeps them as they are."""
+    ``evaluate`` turns the interval's functions (Hessian, Jacobian, gradient) into ones that
+    compute the same values (compiled libraries, say); None keeps them as they are."""
     o, n, nx, nu = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu
     nxv, nb = (n + 1) * nx, o.boundary.size1_out(0)
     n_path = 0 if o.path is None else o.path.size1_out(0)
     k_, b_ = _interval(tr), _boundary(tr)
     if evaluate is not None:
-        k_ = dataclasses.replace(k_, hess=evaluate(k_.hess), jac=evaluate(k_.jac), grad=evaluate(k_.grad))
+        hess_k, jac_k, grad_k = evaluate([k_.hess, k_.jac, k_.grad])
+        k_ = dataclasses.replace(k_, hess=hess_k, jac=jac_k, grad=grad_k)
     hess, jac, grad = _scatters(tr, k_, b_)
     # the NLP's symbols, cut into the intervals' inputs (lam_g: defects, boundary, path)
     w, p = tr.nlp["x"], tr.nlp["p"]
