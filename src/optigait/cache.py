@@ -1,13 +1,28 @@
-"""Where optigait keeps what it computes once and reuses: tracking solutions, compiled code."""
+"""Where optigait keeps what it computes once and reuses (tracking solutions, compiled code),
+and the digests that name it."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 from pathlib import Path
+
+import casadi as ca
 
 CACHE_ENV = "OPTIGAIT_CACHE"  # a folder; default $XDG_CACHE_HOME/optigait or ~/.cache/optigait
 
 
 def cache_dir() -> Path:
-    root = os.environ.get(CACHE_ENV) or os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "optigait")
+    # an empty XDG_CACHE_HOME counts as unset (the XDG spec), not as the working directory
+    root = os.environ.get(CACHE_ENV) or os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "optigait")
     return Path(root)
+
+
+def graph_digest(f: ca.Function, *context: str) -> str:
+    """sha256 of a function's serialised expression graph (every number it holds included)
+    and of ``context`` (what else decides what is made from it)."""
+    graph = f.serialize()
+    h = hashlib.sha256(graph.encode() if isinstance(graph, str) else bytes(graph))
+    for text in context:
+        h.update(b"\0" + text.encode())
+    return h.hexdigest()

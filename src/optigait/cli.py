@@ -235,7 +235,7 @@ def _gait_data(args: argparse.Namespace, model, speed: float | None):
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle alone."""
-    from .cache import cache_dir
+    from .cache import CACHE_ENV, cache_dir
     from .pipeline import cached_tracking, guess_from_solution, guess_note, solve_gait
 
     from .problem.costs import CostError
@@ -243,7 +243,7 @@ def cmd_predict(args: argparse.Namespace) -> int:
 
     out = _out_folder(args.out)
     if not args.guess:
-        _out_folder(cache_dir(), "OPTIGAIT_CACHE (the tracking cache)")
+        _out_folder(cache_dir(), f"{CACHE_ENV} (the cache of tracking solutions and compiled code)")
     model = _load_model(args)
     settings = _settings(args)
     cycle = _cycle(args, model, settings)

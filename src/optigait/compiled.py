@@ -3,26 +3,30 @@
 IPOPT evaluates one interval's Hessian and Jacobian (transcription/derivatives.py) 50 times per
 call, a few calls per iteration. Compiled with the system C compiler at -O1 they evaluate about
 five times faster (Hessian 9.3 -> 1.7 ms, Jacobian 5.0 -> 1.0 ms for 50 intervals), a predictive
-solve 12-18 % faster, with the same values to the bit: no fused multiply-adds, the same operations
+solve 12-28 % faster, with the same values to the bit: no fused multiply-adds, the same operations
 in the same order. Compiling costs 8 s of CPU per interval (the Hessian's 4.6 s and the Jacobian's
 3.4 s, side by side where a core is free), once: the library is kept in the cache folder under a
 digest of the function's serialised graph (which holds every number of the model, the cost and
-the mesh), the compiler flags and CasADi's version, so every later build of the same model, cost
-family and mesh, in any process, loads it in milliseconds. Two processes asking for the
-same function at once (a study's workers) compile it once: the second waits on a lock file.
+the mesh), the compiler and its version, the flags, the platform and CasADi's version, so every
+later build of the same model, cost family and mesh, in any process, loads it in milliseconds.
+Two processes asking for the same function at once (a study's workers) compile it once: the
+second waits on a lock file.
 
-Without a C compiler, or with ``OPTIGAIT_COMPILE=0``, the functions stay in the virtual machine;
-the results are the same.
+Compiling only ever makes a solve faster, never different or impossible: without a compiler,
+with ``OPTIGAIT_COMPILE=0``, or when anything on the way fails (the cache folder, the compiler,
+loading the library), the function stays in the virtual machine, with a warning.
 """
 
 from __future__ import annotations
 
 import fcntl
-import hashlib
 import os
+import platform
+import shlex
 import shutil
+import signal
 import subprocess
-import tempfile
+import sys
 import time
 import warnings
 from contextlib import ExitStack
@@ -32,82 +36,157 @@ from typing import Sequence, TextIO
 
 import casadi as ca
 
-from .cache import cache_dir
+from .cache import cache_dir, graph_digest
 
-COMPILE_ENV = "OPTIGAIT_COMPILE"  # "0": never compile; anything else or unset: compile when a C compiler is found
-COMPILER_ENV = "CC"  # the C compiler; default gcc
+COMPILE_ENV = "OPTIGAIT_COMPILE"  # 0, no, off or false: never compile; otherwise compile when a compiler is found
+OFF = ("0", "no", "off", "false")
+COMPILER_ENV = "CC"  # the C compiler, with arguments if need be
+DEFAULT_COMPILER = "gcc"
 # -O1: -O2 compiles the Hessian 4x longer (18.9 against 4.6 s) and evaluates no faster;
 # -ffp-contract=off: no fused multiply-adds, so the compiled code rounds as the virtual machine does
 FLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
+CODEGEN_OPTIONS = {"with_header": False}
 FOLDER = "compiled"
+TIMEOUT_S = 600.0  # a compiler that has not finished by then is stopped, and the function not compiled
 
-
-def compiler() -> str | None:
-    """The C compiler's path, or None when compiling is off or no compiler is found."""
-    if os.environ.get(COMPILE_ENV, "").strip() == "0":
-        return None
-    return shutil.which(os.environ.get(COMPILER_ENV) or "gcc")
-
-
-def key(f: ca.Function) -> str:
-    graph = f.serialize()
-    text = "\n".join([ca.__version__, " ".join(FLAGS), graph if isinstance(graph, str) else graph.decode("latin-1")])
-    return hashlib.sha256(text.encode("latin-1", "replace")).hexdigest()[:20]
+_failed: set[str] = set()  # digests whose compile failed in this process: not tried again
 
 
 @dataclass(frozen=True)
 class _Job:
     function: ca.Function
-    name: str  # the function's name and digest: the library's and its source's file name
+    name: str  # the function's name and digest: the library's and its build folder's name
     library: Path
+
+    @property
+    def build(self) -> Path:
+        return self.library.with_suffix(".build")
+
+
+def compiler() -> list[str] | None:
+    """The C compiler's command line, or None when compiling is off or no compiler is found
+    (a CC that is set but not found is warned about)."""
+    if os.environ.get(COMPILE_ENV, "").strip().lower() in OFF:
+        return None
+    given = os.environ.get(COMPILER_ENV, "").strip()
+    command = shlex.split(given) if given else [DEFAULT_COMPILER]
+    path = shutil.which(command[0])
+    if path is None and given:
+        warnings.warn(f"{COMPILER_ENV}={given!r}: not found; evaluating in CasADi's virtual machine", stacklevel=3)
+    return None if path is None else [path, *command[1:]]
+
+
+def _identity(cc: list[str]) -> str:
+    try:
+        version = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=30).stdout.splitlines()[:1]
+    except (OSError, subprocess.SubprocessError):
+        version = []
+    return "\n".join([" ".join(cc), *version, " ".join(FLAGS), repr(CODEGEN_OPTIONS), platform.machine(), sys.platform, ca.__version__])
 
 
 def compiled(functions: Sequence[ca.Function], progress: TextIO | None = None, folder: Path | None = None) -> list[ca.Function]:
     """Each function as a compiled library, those no earlier process compiled compiled now,
-    side by side (one compiler per function: the Hessian's 4.6 s and the Jacobian's 3.4 s overlap
-    where a core is free); a function itself when there is no compiler or its compile fails."""
+    side by side (as many at once as there are cores); a function itself when there is no
+    compiler or anything on the way fails."""
     cc = compiler()
     if cc is None:
         return list(functions)
+    identity = _identity(cc)
     folder = Path(folder or cache_dir() / FOLDER)
-    folder.mkdir(parents=True, exist_ok=True)
-    jobs = [_Job(f, name := f"{f.name()}_{key(f)}", folder / f"{name}.so") for f in functions]
-    failed: set[str] = set()
-    if missing := sorted({j.name: j for j in jobs if not j.library.exists()}.values(), key=lambda j: j.name):
-        with ExitStack() as locks:
-            for j in missing:  # in one order in every process: two never wait on each other
-                fcntl.flock(locks.enter_context(open(folder / f"{j.name}.lock", "w")), fcntl.LOCK_EX)
-            failed = _compile([j for j in missing if not j.library.exists()], cc, progress)
-    return [j.function if j.name in failed else ca.external(j.function.name(), str(j.library)) for j in jobs]
+    jobs = [_Job(f, name := f"{f.name()}_{graph_digest(f, identity)[:20]}", folder / f"{name}.so") for f in functions]
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        _ensure([j for j in jobs if not j.library.exists() and j.name not in _failed], cc, folder, progress)
+    except (OSError, RuntimeError) as exc:  # slower, not wrong
+        warnings.warn(f"cannot compile in {folder} ({exc}); evaluating in CasADi's virtual machine", stacklevel=2)
+        return list(functions)
+    return [_load(j, cc, progress) for j in jobs]
 
 
-def _compile(jobs: list[_Job], cc: str, progress: TextIO | None) -> set[str]:
-    """Compile the jobs side by side; the names of those that failed (warned about)."""
+def _load(job: _Job, cc: list[str], progress: TextIO | None) -> ca.Function:
+    """The job's library; a library that does not load (copied from another machine, cut short
+    on disk) is compiled again once."""
+    for attempt in range(2):
+        if job.name in _failed or not job.library.exists():
+            return job.function
+        try:
+            return ca.external(job.function.name(), str(job.library))
+        except RuntimeError as exc:
+            if attempt == 1:
+                break
+            warnings.warn(f"{job.library} does not load ({str(exc).splitlines()[0][:200]}); compiling it again", stacklevel=3)
+            job.library.unlink(missing_ok=True)
+            _ensure([job], cc, job.library.parent, progress)
+    _failed.add(job.name)
+    return job.function
+
+
+def _ensure(jobs: list[_Job], cc: list[str], folder: Path, progress: TextIO | None) -> None:
+    """Compile the jobs whose library is still missing once their locks are held."""
     if not jobs:
-        return set()
-    t0 = time.perf_counter()
-    if progress is not None:
-        what = ", ".join(f"{j.function.name()} ({j.function.n_instructions()} operations)" for j in jobs)
-        progress.write(f"compiling {what}: once per model, cost family and mesh, kept in {jobs[0].library.parent}\n")
-        progress.flush()
-    failed = set()
-    with tempfile.TemporaryDirectory(dir=jobs[0].library.parent) as tmp:
-        running = []
+        return
+    jobs = sorted({j.name: j for j in jobs}.values(), key=lambda j: j.name)  # a lock taken twice would wait on itself
+    with ExitStack() as locks:
+        for j in jobs:  # in one order in every process: two never wait on each other
+            lock = locks.enter_context(open(folder / f"{j.name}.lock", "a"))
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                if progress is not None:
+                    progress.write(f"waiting for another process compiling {j.function.name()} ({folder})\n")
+                    progress.flush()
+                fcntl.flock(lock, fcntl.LOCK_EX)
+        todo = [j for j in jobs if not j.library.exists()]
+        cores = os.cpu_count() or 1
+        t0 = time.perf_counter()
+        if todo and progress is not None:
+            what = ", ".join(f"{j.function.name()} ({j.function.n_instructions()} operations)" for j in todo)
+            progress.write(f"compiling {what}: once per model, cost family and mesh, kept in {folder}\n")
+            progress.flush()
+        for start in range(0, len(todo), cores):
+            _compile(todo[start : start + cores], cc)
+        if todo and progress is not None:
+            done = sum(j.library.exists() for j in todo)
+            progress.write(f"compiled {done} of {len(todo)} in {time.perf_counter() - t0:.1f} s\n")
+            progress.flush()
+
+
+def _compile(jobs: list[_Job], cc: list[str]) -> None:
+    """One compiler per job, side by side; each build in its own folder beside the library
+    (a killed process's leftover is cleared first: its lock is held), moved in whole. On any
+    way out the compilers still running are stopped: orphans would hold cores for seconds."""
+    running = []
+    try:
         for j in jobs:
-            source = ca.CodeGenerator(f"{j.name}.c", {"with_header": False})
+            shutil.rmtree(j.build, ignore_errors=True)
+            j.build.mkdir()
+            source = ca.CodeGenerator(f"{j.name}.c", CODEGEN_OPTIONS)
             source.add(j.function)
-            source.generate(tmp + os.sep)
-            built = Path(tmp) / j.library.name
-            command = [cc, *FLAGS, str(Path(tmp) / f"{j.name}.c"), "-o", str(built), "-lm"]
-            running.append((j, built, subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)))
-        for j, built, process in running:
-            _, err = process.communicate()
-            if process.returncode == 0:
-                os.replace(built, j.library)  # whole or not at all: a killed compile leaves no library
-            else:  # slower, not wrong: go on in the virtual machine
-                failed.add(j.name)
-                warnings.warn(f"{cc} failed on the generated {j.name}.c ({err.strip()[:300]}); evaluating {j.function.name()} in CasADi's virtual machine instead", stacklevel=3)
-    if progress is not None:
-        progress.write(f"compiled in {time.perf_counter() - t0:.1f} s\n")
-        progress.flush()
-    return failed
+            source.generate(str(j.build) + os.sep)
+            command = [*cc, *FLAGS, str(j.build / f"{j.name}.c"), "-o", str(j.build / j.library.name), "-lm"]
+            running.append((j, subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)))
+        for j, process in running:
+            _finish(j, process)
+    finally:
+        for j, process in running:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+            shutil.rmtree(j.build, ignore_errors=True)
+
+
+def _finish(job: _Job, process: subprocess.Popen) -> None:
+    try:
+        _, err = process.communicate(timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        _, err = process.communicate()
+        err = f"stopped after {TIMEOUT_S:g} s"
+    if process.returncode == -signal.SIGINT:
+        raise KeyboardInterrupt  # Ctrl-C reached the compiler too: stop, as the user asked
+    if process.returncode == 0:
+        os.replace(job.build / job.library.name, job.library)  # whole or not at all
+        return
+    _failed.add(job.name)
+    tail = " | ".join(err.strip().splitlines()[-3:])[:300]
+    warnings.warn(f"compiling {job.function.name()} failed ({tail}); evaluating it in CasADi's virtual machine", stacklevel=4)

@@ -6,7 +6,6 @@ callers must look at ``converged`` before using the trajectory as an answer.
 
 from __future__ import annotations
 
-import hashlib
 import signal
 import sys
 import threading
@@ -19,6 +18,7 @@ from typing import TextIO
 import casadi as ca
 import numpy as np
 
+from .cache import graph_digest
 from .compiled import compiled
 from .settings import default
 from .transcription import Trajectory, Transcription
@@ -263,8 +263,7 @@ _built: OrderedDict[str, NLPFunctions] = OrderedDict()
 
 def nlp_digest(transcription: Transcription) -> str:
     nlp = transcription.nlp
-    graph = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]]).serialize()
-    return hashlib.sha256(graph.encode() if isinstance(graph, str) else bytes(graph)).hexdigest()
+    return graph_digest(ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]]))
 
 
 def _remember(digest: str, functions: NLPFunctions) -> None:
@@ -284,9 +283,9 @@ def _ipopt_pass(
     )
     # calc_lam_p off: nothing reads the parameters' multipliers, and d/dp of a^p (the effort
     # exponent is a parameter) is log(a) a^p, not finite where an activation sits at 0.
-    # no_nlp_grad: CasADi's gradient of the Lagrangian serves only calc_lam_p and calc_lam_x
-    # (IPOPT returns the bound multipliers itself); differentiating the expanded NLP for it
-    # took 0.5 s of every pass's 0.55 s set-up
+    # no_nlp_grad: CasADi's gradient of the Lagrangian serves only calc_f, calc_g, calc_lam_x
+    # and calc_lam_p, all off (IPOPT returns f, g and the multipliers itself); differentiating
+    # the expanded NLP for it took 0.5 s of every pass's 0.55 s set-up
     solver_opts = {
         "ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback,
         "calc_lam_p": False, "no_nlp_grad": True,

@@ -82,10 +82,13 @@ def priorities(tasks: list[Task]) -> dict[str, int]:
     the tasks others start from keep both workers busy: left to Dask's own order, the paper's
     study ran J2 from tracking, the guess of seven solves, as the eighth of nine ready ones."""
     waiting: dict[str, set[str]] = {t.key: set() for t in tasks}
+    position = {t.key: i for i, t in enumerate(tasks)}
     for t in reversed(tasks):  # a plan lists every task after the ones it starts from
         for d in t.depends:
             key = f"{t.variant}/{d}"
             if key in waiting:
+                if position[key] > position[t.key]:
+                    raise ValueError(f"plan out of order: {t.key} before {key}, which it starts from")
                 waiting[key] |= {t.key} | waiting[t.key]
     return {key: len(after) for key, after in waiting.items()}
 

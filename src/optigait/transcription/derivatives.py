@@ -15,8 +15,7 @@ milliseconds), mapped over the intervals, and placed by constant 0/1 matrices.
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import casadi as ca
@@ -138,7 +137,7 @@ def interval_derivatives(tr, evaluate: Callable[[list[ca.Function]], list[ca.Fun
     k_, b_ = _interval(tr), _boundary(tr)
     if evaluate is not None:
         hess_k, jac_k, grad_k = evaluate([k_.hess, k_.jac, k_.grad])
-        k_ = dataclasses.replace(k_, hess=hess_k, jac=jac_k, grad=grad_k)
+        k_ = replace(k_, hess=hess_k, jac=jac_k, grad=grad_k)
     hess, jac, grad = _scatters(tr, k_, b_)
     # the NLP's symbols, cut into the intervals' inputs (lam_g: defects, boundary, path)
     w, p = tr.nlp["x"], tr.nlp["p"]
