@@ -21,11 +21,13 @@ def test_ctrl_c_while_the_nlp_is_built_stops_before_ipopt(model, monkeypatch):
     built = {}
 
     def nlpsol_interrupted_midway(*args, **kw):
-        # the signal arrives while CasADi's C++ expands and builds the NLP
+        # the signal arrives while CasADi's C++ sets up the solver; one set-up takes ~0.03 s
+        # now, so it is repeated to span the signal (nearly all of the time inside C++)
         threading.Timer(DELAY_S, os.kill, (os.getpid(), signal.SIGINT)).start()
         t0 = time.perf_counter()
-        solver = real(*args, **kw)
-        built["seconds"] = time.perf_counter() - t0
+        while (built.setdefault("seconds", 0.0)) <= 2 * DELAY_S:
+            solver = real(*args, **kw)
+            built["seconds"] = time.perf_counter() - t0
         return solver
 
     monkeypatch.setattr(ca, "nlpsol", nlpsol_interrupted_midway)
