@@ -82,7 +82,12 @@ class GaitNLP:
         kind: str = "predict", ipopt: dict | None = None,
     ) -> Solution:
         """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
-        result = solve(self.transcription, guess, ipopt={**self.settings.ipopt(), **(ipopt or {})}, progress=progress, label=label)
+        # compiled derivatives pay from the second solve of an NLP on (compiled.py): a prediction
+        # family serves four costs and every later run; a tracking NLP is solved once per model
+        # (its solution is cached), where a compile of 10-12 s would save 2-3 s
+        result = solve(
+            self.transcription, guess, ipopt={**self.settings.ipopt(), **(ipopt or {})}, progress=progress, label=label, compile=kind != "track",
+        )
         return to_solution(self.model, self.problem, self.settings, result, guess_description, kind)
 
 

@@ -245,12 +245,13 @@ class NLPFunctions:
     derivatives: dict[str, ca.Function]
 
     @classmethod
-    def of(cls, transcription: Transcription, progress: TextIO | None = None) -> "NLPFunctions":
-        """Built for ``transcription``, the interval derivatives compiled (see compiled.py);
-        ``progress`` hears of a compile."""
+    def of(cls, transcription: Transcription, progress: TextIO | None = None, compile: bool = True) -> "NLPFunctions":
+        """Built for ``transcription``, the interval derivatives compiled if ``compile`` (see
+        compiled.py); ``progress`` hears of a compile."""
         nlp = transcription.nlp
         oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]).expand()
-        return cls(oracle, transcription.derivatives(evaluate=lambda functions: compiled(functions, progress)))
+        evaluate = (lambda functions: compiled(functions, progress)) if compile else None
+        return cls(oracle, transcription.derivatives(evaluate=evaluate))
 
 
 # Reuse is keyed by the NLP's own serialised expression graph, which holds every number the
@@ -275,7 +276,7 @@ def _remember(digest: str, functions: NLPFunctions) -> None:
 
 def _ipopt_pass(
     transcription: Transcription, w0, opts: dict, progress, label: str, plain_interval_s: float,
-    warm: tuple | None = None, functions: NLPFunctions | None = None, rescale_below: float | None = None,
+    warm: tuple | None = None, functions: NLPFunctions | None = None, rescale_below: float | None = None, compile: bool = True,
 ) -> tuple[_Pass, NLPFunctions]:
     t0 = time.perf_counter()
     callback = _Progress(
@@ -290,7 +291,7 @@ def _ipopt_pass(
         "ipopt": opts, "expand": True, "print_time": False, "error_on_fail": False, "iteration_callback": callback,
         "calc_lam_p": False, "no_nlp_grad": True,
     }
-    functions = functions or NLPFunctions.of(transcription, progress)
+    functions = functions or NLPFunctions.of(transcription, progress, compile)
     solver = ca.nlpsol("gait", "ipopt", functions.oracle, {**solver_opts, **functions.derivatives})
     build = time.perf_counter() - t0
     check_interrupt()  # Ctrl-C while the NLP was built: stop before IPOPT starts
@@ -337,6 +338,7 @@ def solve(
     plain_interval_s: float = PLAIN_LINE_INTERVAL_S,
     reuse: bool = True,
     rescale: bool = True,
+    compile: bool = True,
 ) -> SolveResult:
     """Solve from ``guess``. ``progress=None`` keeps quiet; ``plain_interval_s``: seconds
     between progress lines where ``progress`` is not a terminal.
@@ -349,12 +351,14 @@ def solve(
     IPOPT's first verdict. ``reuse``: take the NLP's functions from an earlier build of the
     same NLP in this process (``NLPFunctions``) instead of building them again. ``rescale``:
     stop and go on with the objective re-scaled to 1 whenever it has fallen RESCALE_FALL-fold.
+    ``compile``: evaluate the derivatives as compiled C where a compiler is found (compiled.py;
+    the same values, faster, after a compile of 5-10 s the first time for an NLP).
     """
     with deferred_interrupt():
-        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale)
+        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile)
 
 
-def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale) -> SolveResult:
+def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
@@ -370,6 +374,7 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
 
     first, functions = _ipopt_pass(
         transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None, rescale_below=fall(0),
+        compile=compile,
     )
     first.build_time_s += digest_time
     if reuse:
