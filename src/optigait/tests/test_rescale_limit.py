@@ -13,7 +13,7 @@ def test_the_pass_after_the_last_rescaling_is_not_stopped(monkeypatch):
     tr = SCHEMES["euler"](double_integrator(), 5)
     calls = []
 
-    def fake_pass(transcription, w0, opts, progress, label, plain_interval_s, warm=None, functions=None, rescale_below=None):
+    def fake_pass(transcription, w0, opts, progress, label, plain_interval_s, warm=None, functions=None, rescale_below=None, compile=True):
         calls.append(rescale_below)
         stop = rescale_below is not None  # an objective that always falls far enough
         return solve_module._Pass(
