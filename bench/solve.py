@@ -1,13 +1,14 @@
 """Benchmark: predictive solves of J1..J8 at 50 nodes from the tracking solution, and how the
 solve time grows with the number of nodes. Prints figures; asserts nothing.
 
-    .venv/bin/python bench/solve.py [--costs J1,J2,...] [--nodes-scan 25,50,100,200] [--ipopt key=value ...]
+    .venv/bin/python bench/solve.py [--costs J1,J2,...] [--nodes-scan 25,50,100,200] [--ipopt key=value ...] [--cold]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import tempfile
 import statistics
 import time
 
@@ -34,7 +35,10 @@ def main() -> None:
     ap.add_argument("--scan-cost", default="J2")
     ap.add_argument("--scheme", default="euler")
     ap.add_argument("--ipopt", nargs="*", default=[])
+    ap.add_argument("--cold", action="store_true", help="start from an empty cache folder: no compiled libraries (a new machine or model)")
     args = ap.parse_args()
+    if args.cold:  # the workers inherit it
+        os.environ["OPTIGAIT_CACHE"] = tempfile.mkdtemp(prefix="optigait-cold-")
     extra = dict(kv.split("=", 1) for kv in args.ipopt)
     extra = {k: _value(v) for k, v in extra.items()}
 

@@ -1,7 +1,7 @@
 """Benchmark: the full paper study (tracking + J2 + 7 costs x 2 guesses at 50 nodes) on a local
 Dask cluster. Prints the wall time, the per-solve figures and the report's verdicts.
 
-    .venv/bin/python bench/study.py [--out out/bench-study] [--workers N]
+    .venv/bin/python bench/study.py [--out out/bench-study] [--workers N] [--cold]
 """
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import csv
 import os
+import tempfile
 import shutil
 import statistics
 import time
@@ -28,7 +29,10 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="out/bench-study")
     ap.add_argument("--workers", type=int)
+    ap.add_argument("--cold", action="store_true", help="start from an empty cache folder: no compiled libraries (a new machine or model)")
     args = ap.parse_args()
+    if args.cold:  # the workers inherit it
+        os.environ["OPTIGAIT_CACHE"] = tempfile.mkdtemp(prefix="optigait-cold-")
     shutil.rmtree(args.out, ignore_errors=True)  # a benchmark measures a run from scratch
     config = StudyConfig()
     t0 = time.perf_counter()
