@@ -26,7 +26,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from .parameters import LEG_SEGMENTS, MUSCLE_GROUPS, SIDED_JOINTS, SIDES, Device, Parameters
+from .parameters import LEG_SEGMENTS, MUSCLE_GROUPS, SIDES, Device, Parameters
 
 FLAGS = ("paralysed", "removed")
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .interventions import FLAGS, asymmetries, scale_body, set_device, set_flag, set_record
+from .interventions import FLAGS, scale_body, set_device, set_flag, set_record
 from .parameters import (
     _CONTACT_DIMS,
     _JOINT_DIMS,
