@@ -20,6 +20,7 @@ loading the library), the function stays in the virtual machine, with a warning.
 from __future__ import annotations
 
 import fcntl
+import functools
 import os
 import platform
 import shlex
@@ -76,7 +77,9 @@ def compiler() -> list[str] | None:
     return None if path is None else [path, *command[1:]]
 
 
-def _identity(cc: list[str]) -> str:
+@functools.lru_cache(maxsize=None)
+def _identity(cc: tuple[str, ...]) -> str:
+    """What besides the function decides the library (asked of the compiler once per process)."""
     try:
         version = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=30).stdout.splitlines()[:1]
     except (OSError, subprocess.SubprocessError):
@@ -91,7 +94,7 @@ def compiled(functions: Sequence[ca.Function], progress: TextIO | None = None, f
     cc = compiler()
     if cc is None:
         return list(functions)
-    identity = _identity(cc)
+    identity = _identity(tuple(cc))
     folder = Path(folder or cache_dir() / FOLDER)
     jobs = [_Job(f, name := f"{f.name()}_{graph_digest(f, identity)[:20]}", folder / f"{name}.so") for f in functions]
     try:

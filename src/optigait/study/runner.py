@@ -71,7 +71,6 @@ def check_scheduler(scheduler: str) -> None:
         raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
 
 
-
 def _client(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
@@ -134,7 +133,7 @@ def run_study(
     try:
         futures, priority = {}, priorities(tasks)
         for task in todo:
-            deps = [futures[key] for d in task.depends if (key := f"{task.variant}/{d}") in futures]
+            deps = [futures[key] for key in task.dependency_keys if key in futures]
             futures[task.key] = client.submit(
                 run_task, task, str(where[task.variant]), config.to_dict(), *deps,
                 key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0, priority=priority[task.key],

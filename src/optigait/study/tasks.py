@@ -27,6 +27,10 @@ VARIANTS = "variants"
 TRACKING = "tracking"
 
 
+def _key(variant: str, task_id: str) -> str:
+    return f"{variant}/{task_id}"
+
+
 @dataclass(frozen=True)
 class Task:
     id: str
@@ -40,7 +44,12 @@ class Task:
     @property
     def key(self) -> str:
         """Unique over the whole study (task ids repeat across variants)."""
-        return f"{self.variant}/{self.id}"
+        return _key(self.variant, self.id)
+
+    @property
+    def dependency_keys(self) -> tuple[str, ...]:
+        """The keys of the tasks this one starts from (of its own variant)."""
+        return tuple(_key(self.variant, d) for d in self.depends)
 
     def record(self) -> dict:
         """The task as solution.json and the digest hold it; without a speed unless it is a
@@ -84,8 +93,7 @@ def priorities(tasks: list[Task]) -> dict[str, int]:
     waiting: dict[str, set[str]] = {t.key: set() for t in tasks}
     position = {t.key: i for i, t in enumerate(tasks)}
     for t in reversed(tasks):  # a plan lists every task after the ones it starts from
-        for d in t.depends:
-            key = f"{t.variant}/{d}"
+        for key in t.dependency_keys:
             if key in waiting:
                 if position[key] > position[t.key]:
                     raise ValueError(f"plan out of order: {t.key} before {key}, which it starts from")
