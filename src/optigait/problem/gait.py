@@ -140,6 +140,7 @@ class GaitProblem:
             path=path,
             path_lb=path_lb,
             path_ub=path_ub,
+            rates=tuple((m.state_index(c), m.state_index(f"{c}_dot")) for c in m.coordinate_names),
         )
 
     def _boundary(self) -> ca.Function:

@@ -7,6 +7,12 @@ cost are evaluated on each of the N intervals.
 
 Decision variables: states on N + 1 nodes (both ends), controls on the N intervals, the
 duration T; all scaled by nominal magnitudes so that IPOPT sees numbers of order one.
+A scheme whose difference quotient defines a rate exactly (backward Euler: v_k+1 =
+(q_k+1 - q_k) / h) leaves out the states that the OCP declares rates of others (``rates``):
+they follow from the positions, and their residual rows vanish identically. The positions
+one step before the first node stand in for the first node's rates. That removes 2 * 9 of
+the 116 rows per interval of the gait KKT system that IPOPT factors one or more times per
+iteration; the bounds of the rates go with them.
 The objective is the time average of the stage cost, (1/T) * integral L dt, which on a
 uniform mesh is the mean of L over the cost points: it does not depend on T explicitly.
 """
@@ -38,6 +44,9 @@ class OCP:
     reference data in tracking costs); a problem without any returns an empty (0, n) array.
     ``x_first_lb``/``x_first_ub`` optionally tighten the bounds at the first node;
     ``path`` is an optional constraint ``path_lb <= path(x) <= path_ub`` at every evaluation point.
+    ``rates``: pairs (i, j) where state j is the time derivative of state i and residual row i
+    is xdot[i] - x[j] (times a constant); a scheme that can (``eliminates_rates``) leaves the
+    states j out of the decision variables, their bounds with them.
     """
 
     nx: int
@@ -62,6 +71,7 @@ class OCP:
     path: ca.Function | None = None  # x -> h, with path_lb <= h <= path_ub at every evaluation point
     path_lb: np.ndarray | None = None
     path_ub: np.ndarray | None = None
+    rates: tuple[tuple[int, int], ...] = ()
 
 
 @dataclass
@@ -78,13 +88,32 @@ class Transcription(ABC):
 
     name = "abstract"
     order = 0  # expected order of accuracy
+    eliminates_rates = False  # whether x_k+1 - x_k = h xdot holds for the rates at the nodes
 
     def __init__(self, ocp: OCP, intervals: int):
         if intervals < 1:
             raise ValueError("intervals must be >= 1")
         self.ocp = ocp
         self.n = intervals
+        self._layout()
         self._build()
+
+    def _layout(self) -> None:
+        """Which states are decision variables at the nodes (``kept``), which follow from
+        positions as rates, and which residual rows are constraints."""
+        nx = self.ocp.nx
+        rates = tuple(self.ocp.rates) if self.eliminates_rates else ()
+        self.positions = np.array([i for i, _ in rates], dtype=int)
+        self.rate_states = np.array([j for _, j in rates], dtype=int)
+        if len(set(self.rate_states)) < len(rates) or set(self.positions) & set(self.rate_states):
+            raise ValueError(f"rates: each rate once, and no rate also a position: {rates}")
+        self.kept = np.array([i for i in range(nx) if i not in set(self.rate_states)], dtype=int)
+        self.residual_rows = np.array([i for i in range(nx) if i not in set(self.positions)], dtype=int)
+        if rates and self.n < 2:
+            raise ValueError("rates are left out on 2 or more intervals (the boundary needs node N-1 apart from node 0)")
+        self.n_before = len(rates)  # the positions one step before the first node
+        self.ny = len(self.kept)
+        self._position_rows = [int(np.flatnonzero(self.kept == i)[0]) for i in self.positions]  # in kept
 
     # where the residual and the cost are evaluated, given the nodes either side
     @abstractmethod
@@ -98,40 +127,72 @@ class Transcription(ABC):
     # ------------------------------------------------------------------ layout
     @property
     def n_variables(self) -> int:
+        return self.n_before + (self.n + 1) * self.ny + self.n * self.ocp.nu + 1
+
+    @property
+    def n_node_variables(self) -> int:
+        """Where the controls begin: the positions before the first node and the nodes' states."""
+        return self.n_before + (self.n + 1) * self.ny
+
+    def _assemble(self, before, x, u, duration) -> np.ndarray:
+        """Scaled decision vector of unscaled parts: positions before the first node, node
+        states (N + 1, nx; the rates left out), controls (N, nu), duration."""
         o = self.ocp
-        return (self.n + 1) * o.nx + self.n * o.nu + 1
+        ys = (np.asarray(x, dtype=float)[:, self.kept] / o.x_scale[self.kept]).T
+        pre = np.asarray(before, dtype=float) / o.x_scale[self.positions]
+        return np.concatenate([pre, ys.ravel(order="F"), np.asarray(u, dtype=float).T.ravel(order="F"), [duration / self._t_scale]])
 
     def pack(self, traj: Trajectory) -> np.ndarray:
-        """Unscaled trajectory -> scaled decision vector."""
-        o = self.ocp
-        xs = (np.asarray(traj.x, dtype=float) / o.x_scale).T  # (nx, N+1)
-        us = np.asarray(traj.u, dtype=float).T
-        return np.concatenate([xs.ravel(order="F"), us.ravel(order="F"), [traj.duration / self._t_scale]])
+        """Unscaled trajectory -> scaled decision vector (the rates the scheme leaves out are
+        the guess's first-node rates, carried by the positions one step before)."""
+        x = np.asarray(traj.x, dtype=float)
+        before = x[0, self.positions] - traj.duration / self.n * x[0, self.rate_states]
+        return self._assemble(before, x, traj.u, traj.duration)
 
     def unpack(self, w) -> Trajectory:
         o = self.ocp
         w = np.asarray(w, dtype=float).ravel()
-        nxv = (self.n + 1) * o.nx
-        x = w[:nxv].reshape((o.nx, self.n + 1), order="F").T * o.x_scale
-        u = w[nxv : nxv + self.n * o.nu].reshape((o.nu, self.n), order="F").T
-        return Trajectory(x=x, u=u, duration=float(w[-1] * self._t_scale))
+        nyv, duration = self.n_node_variables, float(w[-1] * self._t_scale)
+        y = w[self.n_before : nyv].reshape((self.ny, self.n + 1), order="F").T * o.x_scale[self.kept]
+        x = np.zeros((self.n + 1, o.nx))
+        x[:, self.kept] = y
+        if self.n_before:
+            q = np.vstack([w[: self.n_before] * o.x_scale[self.positions], x[:, self.positions]])
+            x[:, self.rate_states] = np.diff(q, axis=0) / (duration / self.n)
+        u = w[nyv : nyv + self.n * o.nu].reshape((o.nu, self.n), order="F").T
+        return Trajectory(x=x, u=u, duration=duration)
+
+    def states(self, before, y, h):
+        """Full states (nx, m) of kept states ``y`` (ny, m) on consecutive nodes and the
+        positions ``before`` (n_before) one step ``h`` before the first: the rates are the
+        backward differences of the positions. Symbolic (SX or MX), unscaled."""
+        if not self.n_before:
+            return y
+        q = ca.horzcat(before, y[self._position_rows, :])
+        rate = (q[:, 1:] - q[:, :-1]) / h
+        kept = {int(s): r for r, s in enumerate(self.kept)}
+        rates = {int(s): r for r, s in enumerate(self.rate_states)}
+        return ca.vertcat(*[y[kept[s], :] if s in kept else rate[rates[s], :] for s in range(self.ocp.nx)])
 
     # ------------------------------------------------------------------ NLP
     def _build(self) -> None:
         o, n = self.ocp, self.n
         self._t_scale = 0.5 * (o.duration_lb + o.duration_ub)
         w = ca.MX.sym("w", self.n_variables)
-        nxv = (n + 1) * o.nx
-        xs = ca.reshape(w[:nxv], o.nx, n + 1)
-        us = ca.reshape(w[nxv : nxv + n * o.nu], o.nu, n)
+        nb, nyv = self.n_before, self.n_node_variables
+        ys = ca.reshape(w[nb:nyv], self.ny, n + 1)
+        us = ca.reshape(w[nyv : nyv + n * o.nu], o.nu, n)
         duration = w[-1] * self._t_scale
-        x = xs * ca.repmat(ca.DM(o.x_scale), 1, n + 1)
-        x_prev, x_next = x[:, :-1], x[:, 1:]
         h = duration / n
+        before = w[:nb] * ca.DM(o.x_scale[self.positions]) if nb else None
+        x = self.states(before, ys * ca.repmat(ca.DM(o.x_scale[self.kept]), 1, n + 1), h)
+        x_prev, x_next = x[:, :-1], x[:, 1:]
         xe = self.evaluation_state(x_prev, x_next)
         xdot = (x_next - x_prev) / h
         residual = o.dynamics.map(n)(xe, xdot, us)
         defects = residual / ca.repmat(ca.DM(o.residual_scale), 1, n)
+        if nb:  # the rows that define the rates vanish identically
+            defects = defects[self.residual_rows.tolist(), :]
         self._tau = self.evaluation_times()
         p = np.asarray(o.stage_parameters(self._tau), dtype=float)
         self._params = ca.MX.sym("p", p.shape[0], n)
@@ -139,7 +200,7 @@ class Transcription(ABC):
         terms = o.stage_cost.map(n)(*stage_inputs)  # (n_terms, n)
         cost_terms = ca.sum2(terms) / n
         g_boundary = o.boundary(x[:, 0], x[:, -1], duration)
-        self._n_defects = n * o.nx
+        self._n_defects = n * len(self.residual_rows)
         g = ca.vertcat(ca.vec(defects), g_boundary)
         path_lb, path_ub = np.zeros(0), np.zeros(0)
         if o.path is not None:
@@ -162,8 +223,10 @@ class Transcription(ABC):
             xl[0] = o.x_first_lb
         if o.x_first_ub is not None:
             xu[0] = o.x_first_ub
-        lo = self.pack(Trajectory(xl, np.tile(o.u_lb, (n, 1)), o.duration_lb))
-        hi = self.pack(Trajectory(xu, np.tile(o.u_ub, (n, 1)), o.duration_ub))
+        # the positions before the first node are free: they carry the first node's rates
+        free = np.full(self.n_before, np.inf)
+        lo = self._assemble(-free, xl, np.tile(o.u_lb, (n, 1)), o.duration_lb)
+        hi = self._assemble(free, xu, np.tile(o.u_ub, (n, 1)), o.duration_ub)
         return lo, hi
 
     def derivatives(self, evaluate: Callable[[list[ca.Function]], list[ca.Function]] | None = None) -> dict[str, ca.Function]:

@@ -8,6 +8,7 @@ from .base import Transcription
 class BackwardEuler(Transcription):
     name = "euler"
     order = 1
+    eliminates_rates = True  # (q_k+1 - q_k) / h = v_k+1 defines the node's rate
 
     def evaluation_state(self, x_prev, x_next):
         return x_next

@@ -9,7 +9,7 @@ import pytest
 from optigait.transcription import SCHEMES, OCP
 
 
-def _ocp() -> OCP:
+def _ocp(rates: tuple = ()) -> OCP:
     x, xd, u = ca.SX.sym("x", 2), ca.SX.sym("xd", 2), ca.SX.sym("u", 1)
     p, x0, x1, t = ca.SX.sym("p", 1), ca.SX.sym("x0", 2), ca.SX.sym("x1", 2), ca.SX.sym("T")
     return OCP(
@@ -23,12 +23,14 @@ def _ocp() -> OCP:
         duration_lb=0.5, duration_ub=2.0, x_scale=np.array([2.0, 0.5]), residual_scale=np.array([3.0, 0.25]),
         stage_parameters=lambda tau: np.sin(3 * tau)[None, :],
         path=ca.Function("h", [x], [ca.vertcat(x[0] * x[1], ca.exp(x[1]))]), path_lb=-np.ones(2), path_ub=np.ones(2),
+        rates=rates,
     )
 
 
+@pytest.mark.parametrize("rates", [(), ((0, 1),)], ids=["all states", "rate left out"])
 @pytest.mark.parametrize("scheme", sorted(SCHEMES))
-def test_interval_derivatives_equal_casadis_of_the_whole_nlp(scheme):
-    tr = SCHEMES[scheme](_ocp(), 7)
+def test_interval_derivatives_equal_casadis_of_the_whole_nlp(scheme, rates):
+    tr = SCHEMES[scheme](_ocp(rates), 7)
     ours = tr.derivatives()
     solver = ca.nlpsol("s", "ipopt", tr.nlp, {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 0}})
     rng = np.random.default_rng(1)
