@@ -45,8 +45,9 @@ class OCP:
     ``x_first_lb``/``x_first_ub`` optionally tighten the bounds at the first node;
     ``path`` is an optional constraint ``path_lb <= path(x) <= path_ub`` at every evaluation point.
     ``rates``: pairs (i, j) where state j is the time derivative of state i and residual row i
-    is xdot[i] - x[j] (times a constant); a scheme that can (``eliminates_rates``) leaves the
-    states j out of the decision variables, their bounds with them.
+    is xdot[i] - x[j] (times a constant; checked); a scheme that can (``eliminates_rates``)
+    leaves the states j out of the decision variables, their bounds (``x_lb``, ``x_ub`` and
+    ``x_first_*``) with them.
     """
 
     nx: int
@@ -72,6 +73,23 @@ class OCP:
     path_lb: np.ndarray | None = None
     path_ub: np.ndarray | None = None
     rates: tuple[tuple[int, int], ...] = ()
+
+
+def _check_rate_rows(ocp: OCP, rates: tuple[tuple[int, int], ...]) -> None:
+    """Residual row i must be c * (xdot[i] - x[j]) with a constant c != 0 for each rate (i, j):
+    only then does it vanish identically once x[j] is the difference quotient of x[i]."""
+    if not rates:
+        return
+    x, xd, u = ca.SX.sym("x", ocp.nx), ca.SX.sym("xd", ocp.nx), ca.SX.sym("u", ocp.nu)
+    dyn = ocp.dynamics if ocp.dynamics.is_a("SXFunction") else ocp.dynamics.expand()
+    residual, everything = dyn(x, xd, u), ca.vertcat(x, xd, u)
+    for i, j in rates:
+        row = residual[i]
+        d_rate, d_xd = ca.jacobian(row, x[j]), ca.jacobian(row, xd[i])
+        rest = ca.substitute(row, ca.vertcat(x[j], xd[i]), ca.SX.zeros(2))
+        linear = not ca.depends_on(ca.vertcat(d_rate, d_xd), everything) and not ca.depends_on(rest, everything)
+        if not (linear and float(ca.evalf(d_xd)) != 0.0 and float(ca.evalf(d_rate + d_xd)) == 0.0 and float(ca.evalf(rest)) == 0.0):
+            raise ValueError(f"rates: residual row {i} is not a constant times xdot[{i}] - x[{j}]")
 
 
 @dataclass
@@ -102,11 +120,13 @@ class Transcription(ABC):
         """Which states are decision variables at the nodes (``kept``), which follow from
         positions as rates, and which residual rows are constraints."""
         nx = self.ocp.nx
-        rates = tuple(self.ocp.rates) if self.eliminates_rates else ()
+        # in the order of the positions: an interval's columns must increase (upper triangle)
+        rates = tuple(sorted(self.ocp.rates)) if self.eliminates_rates else ()
         self.positions = np.array([i for i, _ in rates], dtype=int)
         self.rate_states = np.array([j for _, j in rates], dtype=int)
-        if len(set(self.rate_states)) < len(rates) or set(self.positions) & set(self.rate_states):
-            raise ValueError(f"rates: each rate once, and no rate also a position: {rates}")
+        if len(set(self.rate_states)) < len(rates) or len(set(self.positions)) < len(rates) or set(self.positions) & set(self.rate_states):
+            raise ValueError(f"rates: each position and each rate once, and no rate also a position: {rates}")
+        _check_rate_rows(self.ocp, rates)
         self.kept = np.array([i for i in range(nx) if i not in set(self.rate_states)], dtype=int)
         self.residual_rows = np.array([i for i in range(nx) if i not in set(self.positions)], dtype=int)
         if rates and self.n < 2:

@@ -30,7 +30,10 @@ def _ocp(rates: tuple = ()) -> OCP:
 @pytest.mark.parametrize("rates", [(), ((0, 1),)], ids=["all states", "rate left out"])
 @pytest.mark.parametrize("scheme", sorted(SCHEMES))
 def test_interval_derivatives_equal_casadis_of_the_whole_nlp(scheme, rates):
-    tr = SCHEMES[scheme](_ocp(rates), 7)
+    assert_derivatives_equal_casadis(SCHEMES[scheme](_ocp(rates), 7))
+
+
+def assert_derivatives_equal_casadis(tr) -> None:
     ours = tr.derivatives()
     solver = ca.nlpsol("s", "ipopt", tr.nlp, {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 0}})
     rng = np.random.default_rng(1)
