@@ -117,7 +117,11 @@ FIELDS: tuple[Field, ...] = (
         "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N)",
         flag="--intervals", key="nodes", flag_aliases=("--nodes",), key_aliases=("intervals",), low=5,
     ),
-    Field("scheme", str, "euler", "", "transcription scheme", flag="--scheme", key="scheme", choices=tuple(SCHEMES)),
+    Field(
+        "scheme", str, "euler", "", "transcription scheme: euler (backward Euler, velocities the positions' differences), "
+        "euler-velocities (the same with velocities as unknowns), midpoint (implicit midpoint)",
+        flag="--scheme", key="scheme", choices=tuple(SCHEMES),
+    ),
     Field("duration_bounds", tuple, (0.3, 0.9), "s", "bounds of the half-cycle duration (doubled for a full cycle)"),
     Field(
         "tolerance", float, 1e-6, "1", "IPOPT tolerance (the objective is scaled to 1 at the guess)",

@@ -15,3 +15,12 @@ class BackwardEuler(Transcription):
 
     def evaluation_times(self) -> np.ndarray:
         return np.arange(1, self.n + 1) / self.n
+
+
+class BackwardEulerWithRates(BackwardEuler):
+    """The same scheme with the rates kept as unknowns and their rows as constraints (the NLP
+    before v0.7.0): a larger KKT system, but one whose inertia needs correcting in fewer
+    iterations on fine meshes (README, Performance)."""
+
+    name = "euler-velocities"
+    eliminates_rates = False
