@@ -29,6 +29,7 @@ from optigait.pipeline import Settings, build_gait, guess_from_solution, solve_g
 from optigait.problem.costs import family_cost
 from optigait.problem.guess import data_guess
 from optigait.results import load_solution
+from optigait.transcription import Trajectory
 
 N = 10  # intervals per half cycle
 
@@ -52,7 +53,10 @@ def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_a_full_solve_
     assert full.meta["cycle"] == "full" and half.meta["cycle"] == "half" and full.intervals == 2 * N
     tr = build_gait(model, [family_cost("J2")], solves["full_settings"]).transcription
     unfolded = half.full_cycle(model)
-    w = tr.pack(guess_from_solution(unfolded, solves["full_settings"], model))
+    # the unfolded trajectory itself: a guess (guess_from_solution) clips the duration to its
+    # bounds, which IPOPT's solution may exceed by its bound relaxation (1e-8 relative); with
+    # the velocities the positions' differences, that rescales every acceleration (~2e-6 defects)
+    w = tr.pack(Trajectory(x=unfolded.states, u=unfolded.controls[1:], duration=unfolded.duration))
     f, g = ca.Function("nlp", [tr.nlp["x"], tr.nlp["p"]], [tr.nlp["f"], tr.nlp["g"]])(w, tr.parameters)
     g = np.asarray(g).ravel()
     assert float(f) == pytest.approx(half.meta["objective"], rel=1e-9)  # the same cost over twice the intervals

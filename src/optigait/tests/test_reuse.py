@@ -41,8 +41,7 @@ def test_the_exponent_is_a_parameter_and_the_cost_keeps_its_value(model):
     a = np.linspace(0.05, 0.6, model.n_muscles)
     x = np.zeros(model.nx)
     x[model.slices()["a"]] = a
-    w = np.tile(x / nlp.ocp.x_scale, nlp.n + 1)
-    w = np.concatenate([w, np.zeros(nlp.n * model.nu), [1.0]])
+    w = nlp.pack(Trajectory(x=np.tile(x, (nlp.n + 1, 1)), u=np.zeros((nlp.n, model.nu)), duration=0.6))
     assert nlp.cost_terms(w)["J4"] == pytest.approx(np.mean(a**10), rel=1e-12)
 
 
