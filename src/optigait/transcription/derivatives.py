@@ -77,24 +77,19 @@ def _interval(tr) -> _Pieces:
     positions one node back (of the first interval: the positions before the first node)."""
     # the number of intervals stays a constant: as an input it reorders CasADi's constant
     # folding in the derivatives, and the results change in the last bits
-    o, n, nx, nu, nb, ny = tr.ocp, tr.n, tr.ocp.nx, tr.ocp.nu, tr.n_before, tr.ny
+    o, n, nu, nb, ny = tr.ocp, tr.n, tr.ocp.nu, tr.n_before, tr.ny
     n_path = 0 if o.path is None else o.path.size1_out(0)
     z, pk = ca.SX.sym("z", nb + 2 * ny + nu + 1), ca.SX.sym("p", tr._params.shape[0])
     u, duration = z[nb + 2 * ny : nb + 2 * ny + nu], z[-1] * tr._t_scale
-    if nb:
-        kept_scale = ca.DM(o.x_scale[tr.kept])
-        y = ca.horzcat(z[nb : nb + ny] * kept_scale, z[nb + ny : nb + 2 * ny] * kept_scale)
-        x = tr.states(z[:nb] * ca.DM(o.x_scale[tr.positions]), y, duration / n)
-        xa, xb = x[:, 0], x[:, 1]
-    else:
-        xa, xb = z[:nx] * ca.DM(o.x_scale), z[nx : 2 * nx] * ca.DM(o.x_scale)
+    kept_scale = ca.DM(o.x_scale[tr.kept])
+    y = ca.horzcat(z[nb : nb + ny] * kept_scale, z[nb + ny : nb + 2 * ny] * kept_scale)
+    x = tr.states(z[:nb] * ca.DM(o.x_scale[tr.positions]), y, duration / n)
+    xa, xb = x[:, 0], x[:, 1]
     xe = tr.evaluation_state(xa, xb)
     xdot = (xb - xa) / (duration / n)
     cost = _sx(o.stage_cost)
     f = ca.sum1(cost(xe, xdot, u, pk) if cost.n_in() == 4 else cost(xe, u, pk)) / n
-    residual = _sx(o.dynamics)(xe, xdot, u) / ca.DM(o.residual_scale)
-    if nb:
-        residual = residual[tr.residual_rows.tolist()]
+    residual = (_sx(o.dynamics)(xe, xdot, u) / ca.DM(o.residual_scale))[tr.residual_rows.tolist()]
     c = ca.vertcat(residual, _sx(o.path)(xe) if n_path else ca.SX(0, 1))
     sigma, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", len(tr.residual_rows) + n_path)
     h = ca.triu(ca.hessian(sigma * f + ca.dot(lam, c), z)[0])
@@ -110,15 +105,12 @@ def _boundary(tr) -> _Pieces:
     """The boundary constraint on zb = (x_0, x_N, T): Jacobian, Hessian of lambda_b' b. Where
     the scheme leaves the rates out, zb = (positions before the first node, kept states of
     x_0, positions of node N-1, kept states of x_N, T)."""
-    o, nx, nb, ny = tr.ocp, tr.ocp.nx, tr.n_before, tr.ny
+    o, nb, ny = tr.ocp, tr.n_before, tr.ny
     zb, lam = ca.SX.sym("zb", 2 * (nb + ny) + 1), ca.SX.sym("lam_b", o.boundary.size1_out(0))
     duration = zb[-1] * tr._t_scale
-    if nb:
-        pos_scale, kept_scale, h = ca.DM(o.x_scale[tr.positions]), ca.DM(o.x_scale[tr.kept]), duration / tr.n
-        first = tr.states(zb[:nb] * pos_scale, zb[nb : nb + ny] * kept_scale, h)
-        last = tr.states(zb[nb + ny : 2 * nb + ny] * pos_scale, zb[2 * nb + ny : 2 * (nb + ny)] * kept_scale, h)
-    else:
-        first, last = zb[:nx] * ca.DM(o.x_scale), zb[nx : 2 * nx] * ca.DM(o.x_scale)
+    pos_scale, kept_scale, h = ca.DM(o.x_scale[tr.positions]), ca.DM(o.x_scale[tr.kept]), duration / tr.n
+    first = tr.states(zb[:nb] * pos_scale, zb[nb : nb + ny] * kept_scale, h)
+    last = tr.states(zb[nb + ny : 2 * nb + ny] * pos_scale, zb[2 * nb + ny : 2 * (nb + ny)] * kept_scale, h)
     b = _sx(o.boundary)(first, last, duration)
     h, j = ca.triu(ca.hessian(ca.dot(lam, b), zb)[0]), ca.jacobian(b, zb)
     return _Pieces(ca.Function("hb", [zb, lam], [_nonzeros(h)]), h.sparsity(), ca.Function("jb", [zb], [_nonzeros(j)]), j.sparsity())
