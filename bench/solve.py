@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import tempfile
 import statistics
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # MUMPS's BLAS threads only cost time on 2 cores
 
+from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.model import Model  # noqa: E402
 from optigait.pipeline import Settings, guess_from_solution, solve_gait, track  # noqa: E402
 from optigait.problem.costs import COST_FAMILY, family_cost  # noqa: E402
@@ -38,7 +38,7 @@ def main() -> None:
     ap.add_argument("--cold", action="store_true", help="start from an empty cache folder: no compiled libraries (a new machine or model)")
     args = ap.parse_args()
     if args.cold:  # the workers inherit it
-        os.environ["OPTIGAIT_CACHE"] = tempfile.mkdtemp(prefix="optigait-cold-")
+        use_empty_cache()
     extra = dict(kv.split("=", 1) for kv in args.ipopt)
     extra = {k: _value(v) for k, v in extra.items()}
 

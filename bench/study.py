@@ -9,13 +9,13 @@ from __future__ import annotations
 import argparse
 import csv
 import os
-import tempfile
 import shutil
 import statistics
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
+from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.study.config import StudyConfig  # noqa: E402
 from optigait.study.report import build_report, comparison  # noqa: E402
 from optigait.study.runner import run_study  # noqa: E402
@@ -32,7 +32,7 @@ def main() -> None:
     ap.add_argument("--cold", action="store_true", help="start from an empty cache folder: no compiled libraries (a new machine or model)")
     args = ap.parse_args()
     if args.cold:  # the workers inherit it
-        os.environ["OPTIGAIT_CACHE"] = tempfile.mkdtemp(prefix="optigait-cold-")
+        use_empty_cache()
     shutil.rmtree(args.out, ignore_errors=True)  # a benchmark measures a run from scratch
     config = StudyConfig()
     t0 = time.perf_counter()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 from pathlib import Path
 
 import casadi as ca
@@ -16,6 +17,14 @@ def cache_dir() -> Path:
     # an empty XDG_CACHE_HOME counts as unset (the XDG spec), not as the working directory
     root = os.environ.get(CACHE_ENV) or os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "optigait")
     return Path(root)
+
+
+def use_empty_cache() -> Path:
+    """Point this process, and the processes it starts, at a new empty cache folder: a run as
+    on a new machine or for a new model (compiles and tracking included)."""
+    folder = tempfile.mkdtemp(prefix="optigait-cold-")
+    os.environ[CACHE_ENV] = folder
+    return Path(folder)
 
 
 def graph_digest(f: ca.Function, *context: str) -> str:
