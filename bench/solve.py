@@ -1,7 +1,7 @@
 """Benchmark: predictive solves of J1..J8 at 50 nodes from the tracking solution, and how the
 solve time grows with the number of nodes. Prints figures; asserts nothing.
 
-    .venv/bin/python bench/solve.py [--costs J1,J2,...] [--nodes-scan 25,50,100,200] [--ipopt key=value ...] [--cold]
+    .venv/bin/python bench/solve.py [--costs J1,J2,...] [--nodes-scan 25,50,100,200] [--scan-costs J2,J4] [--ipopt key=value ...] [--cold]
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # MUMPS's BLAS threads only cost 
 
 from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.model import Model  # noqa: E402
-from optigait.pipeline import Settings, guess_from_solution, solve_gait, track  # noqa: E402
+from optigait.pipeline import COARSE_PREDICTION_INTERVALS, Settings, guess_from_solution, solve_gait, track  # noqa: E402
 from optigait.problem.costs import COST_FAMILY, family_cost  # noqa: E402
 
 
@@ -32,7 +32,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--costs", default=",".join(COST_FAMILY))
     ap.add_argument("--nodes-scan", default="25,50,100,200")
-    ap.add_argument("--scan-cost", default="J2")
+    ap.add_argument("--scan-costs", default="J2,J4", help="costs of the mesh scan (median over them)")
     ap.add_argument("--scheme", default="euler")
     ap.add_argument("--ipopt", nargs="*", default=[])
     ap.add_argument("--cold", action="store_true", help="start from an empty cache folder: no compiled libraries (a new machine or model)")
@@ -60,14 +60,29 @@ def main() -> None:
     print(f"median solve time {statistics.median(solve_times):.2f} s; median build + solve {statistics.median(totals):.2f} s")
 
     if args.nodes_scan:
-        print(f"\nsolve time against nodes ({args.scan_cost}, from the tracking solution resampled):")
-        print(f"{'nodes':>5s} {'status':28s} {'iter':>5s} {'build s':>8s} {'solve s':>8s} {'ms/iter':>8s}")
-        for n in (int(v) for v in args.nodes_scan.split(",")):
-            s = Settings(nodes=n, scheme=args.scheme)
-            sol = _solve(model, args.scan_cost, s, tracking, extra)
-            m = sol.meta
-            print(f"{n:5d} {m['status']:28s} {m['iterations']:5d} {m['build_time_s']:8.2f} {m['solve_time_s']:8.2f} "
-                  f"{1e3 * m['solve_time_s'] / max(m['iterations'], 1):8.1f}")
+        _nodes_scan(model, [int(v) for v in args.nodes_scan.split(",")], args.scan_costs.split(","), args.scheme, tracking, extra)
+
+
+def _nodes_scan(model, meshes: list[int], costs: list[str], scheme: str, tracking, extra) -> None:
+    """Time to a converged solution against the mesh: on meshes finer than the paper's the
+    pipeline solves on 50 intervals first (pipeline.refine), so that solve counts too."""
+    print(f"\nsolve time against nodes ({','.join(costs)}, from the tracking solution resampled; "
+          f"coarse = the {COARSE_PREDICTION_INTERVALS}-interval solve a finer mesh starts from):")
+    print(f"{'nodes':>5s} {'cost':5s} {'status':28s} {'iter':>5s} {'coarse':>6s} {'build s':>8s} {'solve s':>8s} {'+coarse':>8s} {'ms/iter':>8s}")
+    medians = {}
+    for n in meshes:
+        times = []
+        for cost in costs:
+            m = _solve(model, cost, Settings(nodes=n, scheme=scheme), tracking, extra).meta
+            coarse = m.get("coarse_solve") or {}
+            total = m["solve_time_s"] + (coarse.get("solve_time_s") or 0.0)
+            times.append(total)
+            print(f"{n:5d} {cost:5s} {m['status']:28s} {m['iterations']:5d} {coarse.get('iterations') or 0:6d} {m['build_time_s']:8.2f} "
+                  f"{m['solve_time_s']:8.2f} {total:8.2f} {1e3 * m['solve_time_s'] / max(m['iterations'], 1):8.1f}")
+        medians[n] = statistics.median(times)
+    first = meshes[0]
+    for n in meshes:
+        print(f"{n:5d} intervals: median time to solution {medians[n]:7.2f} s, {medians[n] / medians[first]:5.1f} times {first}'s for {n / first:4.1f} times the intervals")
 
 
 def _solve(model, cost, settings, tracking, extra):

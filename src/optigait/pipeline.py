@@ -24,7 +24,7 @@ from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
-from .solve import SolveResult, check_interrupt, deferred_interrupt, solve
+from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
 
@@ -108,14 +108,61 @@ def build_gait(
     return GaitNLP(model, problem, settings, transcription)
 
 
+# A solve from a converged solution of the same problem on a coarser mesh starts warm: IPOPT
+# keeps the point instead of pushing it into the bounds' interior, and starts the barrier at
+# 1e-6 instead of 0.1, which would first pull the solution apart. Tracking on 50 intervals
+# from the 25-interval solution: 171 iterations cold, 65 warm, the same objective (0.68686164).
+FROM_COARSER_MESH = WARM_START
+
+# A prediction on more intervals than this first solves the same problem on this many (the
+# paper's mesh) and goes on from that solution (warm, FROM_COARSER_MESH). Straight from the
+# tracking guess, the finer the mesh the more iterations IPOPT needs (J2: 72 at 25 intervals,
+# 116 at 50, 172-246 at 200); from the 50-interval optimum J2 needed 64 at 200, J3 110, J7 63.
+# The fine solution is then the coarse optimum continued to the finer mesh, the same local
+# optimum on every mesh finer than this, which is what a mesh-convergence study compares.
+COARSE_PREDICTION_INTERVALS = 50
+
+
 def solve_gait(
     model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, *,
     duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None, **solve_options,
 ) -> Solution:
-    """Build, then solve from ``guess``; ``solve_options`` as ``GaitNLP.solve``."""
+    """Build, then solve from ``guess``; ``solve_options`` as ``GaitNLP.solve``. A prediction on
+    more than COARSE_PREDICTION_INTERVALS intervals is solved on that many first (``refine``)."""
+    problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
+    if solve_options.get("kind", "predict") == "predict" and settings.nodes > COARSE_PREDICTION_INTERVALS:
+        return refine(model, costs, settings, guess, COARSE_PREDICTION_INTERVALS, **problem, **solve_options)
+    return _solve_on_mesh(model, costs, settings, guess, problem, solve_options)
+
+
+def _solve_on_mesh(model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, problem: dict, solve_options: dict) -> Solution:
     with deferred_interrupt():
-        nlp = build_gait(model, costs, settings, duration_bounds=duration_bounds, max_vertical_grf_bw=max_vertical_grf_bw)
+        nlp = build_gait(model, costs, settings, **problem)
         return nlp.solve(guess, **solve_options)
+
+
+def refine(
+    model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, coarse_intervals: int, *,
+    duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None,
+    label: str = "", guess_description: str = "", ipopt: dict | None = None, **solve_options,
+) -> Solution:
+    """Solve on ``coarse_intervals`` (per half cycle) from ``guess`` resampled, then on the
+    settings' mesh from that solution, warm (FROM_COARSER_MESH); straight from ``guess`` if the
+    coarse solve does not converge. The fine solution's meta records the coarse solve
+    (``coarse_solve``); its own iterations and times are the fine solve's."""
+    problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
+    span = half_cycles(solve_cycle(model, settings))
+    coarse_options = dict(solve_options, label=f"{label}coarse ", guess_description=guess_description, ipopt=ipopt)
+    coarse = _solve_on_mesh(model, costs, dataclasses.replace(settings, nodes=coarse_intervals), resample(guess, span * coarse_intervals), problem, coarse_options)
+    if coarse.converged:
+        start = resample(Trajectory(x=coarse.states, u=coarse.controls[1:], duration=coarse.duration), span * settings.nodes)
+        fine_options = dict(solve_options, label=label, guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals",
+                            ipopt={**FROM_COARSER_MESH, **(ipopt or {})})
+    else:
+        start, fine_options = guess, dict(solve_options, label=label, guess_description=guess_description, ipopt=ipopt)
+    sol = _solve_on_mesh(model, costs, settings, start, problem, fine_options)
+    sol.meta["coarse_solve"] = {k: coarse.meta.get(k) for k in ("nodes", "status", "converged", "iterations", "objective", "solve_time_s", "build_time_s")}
+    return sol
 
 
 def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: SolveResult, guess_description: str, kind: str) -> Solution:
@@ -188,7 +235,7 @@ def track(
             with deferred_interrupt():
                 guess = guess_from_solution(coarse, s, model)
                 check_interrupt()
-                sol = solve_gait(model, cost, s, guess, progress=progress, label="track ", kind="track",
+                sol = solve_gait(model, cost, s, guess, progress=progress, label="track ", kind="track", ipopt=FROM_COARSER_MESH,
                                  guess_description=f"{coarse.meta['guess']}, solved first on {COARSE_TRACKING_INTERVALS} intervals")
             sol.meta["coarse_tracking"] = {k: coarse.meta[k] for k in ("iterations", "objective", "solve_time_s", "build_time_s", "nodes")}
             return sol

@@ -4,6 +4,7 @@ results for prediction."""
 from __future__ import annotations
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from ..model import Model
 from ..model.statics import IsometricSolver
@@ -95,17 +96,34 @@ def support_height(model: Model, q: np.ndarray, load_bw: float, iterations: int 
 
 
 def resample(traj: Trajectory, intervals: int) -> Trajectory:
-    """The same half (or full) cycle on another number of intervals (linear in normalized time)."""
+    """The same half (or full) cycle on another number of intervals: states by a cubic spline
+    in normalized time (not-a-knot ends), controls linearly between the interval midpoints
+    where they act.
+
+    A finer mesh's backward differences of linearly interpolated positions are the coarse
+    velocities, constant between the old nodes and jumping at them, so the accelerations they
+    imply are zero inside and the whole jump over one fine step at every old node: four times
+    the coarse accelerations at 200 intervals from 50. With the velocities derived from the
+    positions (``BackwardEuler``) those spikes are the guess's largest dynamics defects, and
+    IPOPT's first steps went far from it (J2 at 200 intervals: 246 iterations, the first 50
+    with the Hessian regularised 1e3-1e6). A cubic spline's second derivative is continuous,
+    so the implied accelerations are the signal's. Between nodes it may pass a bound that a
+    state touches at them (an activation at 0); the solver clips the guess to the bounds."""
     old = traj.x.shape[0] - 1
     if old == intervals:
         return traj
     t_old = np.linspace(0.0, 1.0, old + 1)
     t_new = np.linspace(0.0, 1.0, intervals + 1)
-    x = np.column_stack([np.interp(t_new, t_old, traj.x[:, i]) for i in range(traj.x.shape[1])])
+    x = CubicSpline(t_old, np.asarray(traj.x, dtype=float), axis=0)(t_new) if old > 1 else _linear(t_new, t_old, traj.x)
     tu_old = (np.arange(old) + 0.5) / old
     tu_new = (np.arange(intervals) + 0.5) / intervals
-    u = np.column_stack([np.interp(tu_new, tu_old, traj.u[:, i]) for i in range(traj.u.shape[1])])
-    return Trajectory(x=x, u=u, duration=traj.duration)
+    return Trajectory(x=x, u=_linear(tu_new, tu_old, traj.u), duration=traj.duration)
+
+
+def _linear(t_new, t_old, values) -> np.ndarray:
+    """Columns of ``values`` at ``t_new``, linear between ``t_old``; the end values held outside."""
+    values = np.asarray(values, dtype=float)
+    return np.column_stack([np.interp(t_new, t_old, values[:, i]) for i in range(values.shape[1])])
 
 
 def at_speed(traj: Trajectory, state_names: list[str], advance: float, speed: float, duration_bounds: tuple[float, float]) -> Trajectory:

@@ -41,3 +41,19 @@ def test_refining_twice_and_back_returns_the_original():
 def test_same_mesh_is_unchanged():
     t = _linear(10)
     assert resample(t, 10) is t
+
+
+def test_refined_positions_imply_the_accelerations_of_the_signal():
+    """Second differences on the finer mesh (the accelerations that backward Euler derives from
+    positions) follow the signal's second derivative; linear interpolation would make them
+    zero between the old nodes and four times too large at them."""
+    old, new, duration = 50, 200, 0.6
+    tau = np.linspace(0.0, 1.0, old + 1)
+    x = np.column_stack([np.sin(2 * np.pi * tau), 0.5 * (1 - np.cos(2 * np.pi * tau))])
+    r = resample(Trajectory(x=x, u=np.zeros((old, 1)), duration=duration), new)
+    h = duration / new
+    accel = np.diff(r.x[:, 0], 2) / h**2
+    exact = -((2 * np.pi / duration) ** 2) * np.sin(2 * np.pi * np.linspace(0, 1, new + 1)[1:-1])
+    peak = np.max(np.abs(exact))
+    assert np.max(np.abs(accel - exact)) < 0.15 * peak
+
