@@ -1,0 +1,32 @@
+"""A prediction on a mesh finer than pipeline.COARSE_PREDICTION_INTERVALS is solved on that
+mesh first and continued to the finer one from its solution (pipeline.refine). Here with the
+threshold lowered to 10 intervals so that both solves are small (J2 from Winter's kinematics:
+10 intervals, then 20; about 10 s on one core)."""
+
+import numpy as np
+
+from optigait import pipeline
+from optigait.pipeline import Settings, solve_gait
+from optigait.problem.costs import family_cost
+from optigait.problem.guess import data_guess
+
+
+def test_a_finer_mesh_continues_the_coarse_optimum(model, monkeypatch):
+    monkeypatch.setattr(pipeline, "COARSE_PREDICTION_INTERVALS", 10)
+    settings = Settings(nodes=20, tolerance=1e-6)
+    sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, 20, settings.speed, 0.55), progress=None, guess_description="data")
+    coarse = sol.meta["coarse_solve"]
+    assert coarse["nodes"] == 10 and coarse["converged"]
+    assert sol.converged and sol.meta["nodes"] == 20
+    assert sol.meta["guess"] == "data, solved first on 10 intervals"
+    # the fine solve started from the coarse optimum, warm: its options say so
+    assert sol.meta["ipopt_options"]["warm_start_init_point"] == "yes"
+    # the same optimum on the finer mesh: the objective moves by the discretisation only
+    assert np.isclose(sol.meta["objective"], coarse["objective"], rtol=0.2)
+    assert sol.meta["max_dynamics_defect"] < 1e-6
+
+
+def test_the_paper_mesh_is_solved_directly(model):
+    settings = Settings(nodes=pipeline.COARSE_PREDICTION_INTERVALS // 5, tolerance=1e-6)
+    sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, settings.nodes, settings.speed, 0.55), progress=None)
+    assert "coarse_solve" not in sol.meta
