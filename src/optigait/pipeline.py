@@ -79,16 +79,25 @@ class GaitNLP:
 
     def solve(
         self, guess: Trajectory, *, progress: TextIO | None = sys.stderr, label: str = "", guess_description: str = "",
-        kind: str = "predict", ipopt: dict | None = None,
+        kind: str = "predict", ipopt: dict | None = None, multipliers: tuple | None = None,
     ) -> Solution:
-        """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit."""
+        """``ipopt``: further IPOPT options, over the settings' tolerance and iteration limit;
+        ``multipliers``: (lam_x, lam_g) to start from (with a warm start in ``ipopt``)."""
+        result = self.result(guess, progress=progress, label=label, kind=kind, ipopt=ipopt, multipliers=multipliers)
+        return to_solution(self.model, self.problem, self.settings, result, guess_description, kind)
+
+    def result(
+        self, guess: Trajectory, *, progress: TextIO | None = sys.stderr, label: str = "", kind: str = "predict",
+        ipopt: dict | None = None, multipliers: tuple | None = None,
+    ) -> SolveResult:
+        """The solver's result, multipliers included (``solve`` turns it into a Solution)."""
         # compiled derivatives pay from the second solve of an NLP on (compiled.py): a prediction
         # family serves four costs and every later run; a tracking NLP is solved once per model
         # (its solution is cached), where a compile of 10-12 s would save 2-3 s
-        result = solve(
-            self.transcription, guess, ipopt={**self.settings.ipopt(), **(ipopt or {})}, progress=progress, label=label, compile=kind != "track",
+        return solve(
+            self.transcription, guess, ipopt={**self.settings.ipopt(), **(ipopt or {})}, progress=progress, label=label,
+            compile=kind != "track", multipliers=multipliers,
         )
-        return to_solution(self.model, self.problem, self.settings, result, guess_description, kind)
 
 
 def build_gait(
@@ -144,23 +153,27 @@ def _solve_on_mesh(model: Model, costs: list[CostTerm], settings: Settings, gues
 def refine(
     model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, coarse_intervals: int, *,
     duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None,
-    label: str = "", guess_description: str = "", ipopt: dict | None = None, **solve_options,
+    progress: TextIO | None = sys.stderr, label: str = "", guess_description: str = "", kind: str = "predict", ipopt: dict | None = None,
 ) -> Solution:
     """Solve on ``coarse_intervals`` (per half cycle) from ``guess`` resampled, then on the
-    settings' mesh from that solution, warm (FROM_COARSER_MESH); straight from ``guess`` if the
-    coarse solve does not converge. The fine solution's meta records the coarse solve
-    (``coarse_solve``); its own iterations and times are the fine solve's."""
+    settings' mesh from that solution and its multipliers, warm (FROM_COARSER_MESH); straight
+    from ``guess`` if the coarse solve does not converge. The fine solution's meta records the
+    coarse solve (``coarse_solve``); its own iterations and times are the fine solve's."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
     span = half_cycles(solve_cycle(model, settings))
-    coarse_options = dict(solve_options, label=f"{label}coarse ", guess_description=guess_description, ipopt=ipopt)
-    coarse = _solve_on_mesh(model, costs, dataclasses.replace(settings, nodes=coarse_intervals), resample(guess, span * coarse_intervals), problem, coarse_options)
-    if coarse.converged:
-        start = resample(Trajectory(x=coarse.states, u=coarse.controls[1:], duration=coarse.duration), span * settings.nodes)
-        fine_options = dict(solve_options, label=label, guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals",
-                            ipopt={**FROM_COARSER_MESH, **(ipopt or {})})
-    else:
-        start, fine_options = guess, dict(solve_options, label=label, guess_description=guess_description, ipopt=ipopt)
-    sol = _solve_on_mesh(model, costs, settings, start, problem, fine_options)
+    with deferred_interrupt():
+        coarse_nlp = build_gait(model, costs, dataclasses.replace(settings, nodes=coarse_intervals), **problem)
+        result = coarse_nlp.result(resample(guess, span * coarse_intervals), progress=progress, label=f"{label}coarse ", kind=kind, ipopt=ipopt)
+        coarse = to_solution(model, coarse_nlp.problem, coarse_nlp.settings, result, guess_description, kind)
+        check_interrupt()
+        nlp = build_gait(model, costs, settings, **problem)
+        if coarse.converged:
+            start = resample(Trajectory(x=coarse.states, u=coarse.controls[1:], duration=coarse.duration), span * settings.nodes)
+            sol = nlp.solve(start, progress=progress, label=label, kind=kind, ipopt={**FROM_COARSER_MESH, **(ipopt or {})},
+                            multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
+                            guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
+        else:
+            sol = nlp.solve(guess, progress=progress, label=label, kind=kind, ipopt=ipopt, guess_description=guess_description)
     sol.meta["coarse_solve"] = {k: coarse.meta.get(k) for k in ("nodes", "status", "converged", "iterations", "objective", "solve_time_s", "build_time_s")}
     return sol
 

@@ -50,6 +50,9 @@ class SolveResult:
     max_defect: float
     ipopt_options: dict = field(default_factory=dict)
     convergence: dict = field(default_factory=dict)
+    # the last pass's (lam_x, lam_g): a start for a solve of the same problem on another mesh
+    # (Transcription.resample_multipliers); not saved with results
+    multipliers: tuple[np.ndarray, np.ndarray] | None = None
 
 
 PLAIN_LINE_INTERVAL_S = 5.0  # where the stream is not a terminal, one progress line this often
@@ -339,6 +342,7 @@ def solve(
     reuse: bool = True,
     rescale: bool = True,
     compile: bool = True,
+    multipliers: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> SolveResult:
     """Solve from ``guess``. ``progress=None`` keeps quiet; ``plain_interval_s``: seconds
     between progress lines where ``progress`` is not a terminal.
@@ -353,12 +357,13 @@ def solve(
     stop and go on with the objective re-scaled to 1 whenever it has fallen RESCALE_FALL-fold.
     ``compile``: evaluate the derivatives as compiled C where a compiler is found (compiled.py;
     the same values, faster, after a compile of 5-10 s the first time for an NLP).
+    ``multipliers``: (lam_x, lam_g) to start from, with IPOPT's warm start in ``ipopt``.
     """
     with deferred_interrupt():
-        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile)
+        return _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile, multipliers)
 
 
-def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile) -> SolveResult:
+def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile, multipliers) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
     w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
@@ -373,8 +378,8 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
         return RESCALE_FALL if rescale and n_passes < MAX_RESCALES else None
 
     first, functions = _ipopt_pass(
-        transcription, w0, opts, progress, label, plain_interval_s, functions=_built.get(digest) if reuse else None, rescale_below=fall(0),
-        compile=compile,
+        transcription, w0, opts, progress, label, plain_interval_s, warm=multipliers, functions=_built.get(digest) if reuse else None,
+        rescale_below=fall(0), compile=compile,
     )
     first.build_time_s += digest_time
     if reuse:
@@ -416,4 +421,5 @@ def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_i
         max_defect=transcription.max_defect(final.w),
         ipopt_options=opts,
         convergence=convergence,
+        multipliers=(final.lam_x, final.lam_g),
     )
