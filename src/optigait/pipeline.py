@@ -23,7 +23,7 @@ from .problem.gait_data import GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
-from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
+from .settings import Settings, SettingsError, default  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
@@ -129,7 +129,7 @@ FROM_COARSER_MESH = WARM_START
 # 116 at 50, 172-246 at 200); from the 50-interval optimum J2 needed 64 at 200, J3 110, J7 63.
 # The fine solution is then the coarse optimum continued to the finer mesh, the same local
 # optimum on every mesh finer than this, which is what a mesh-convergence study compares.
-COARSE_PREDICTION_INTERVALS = 50
+COARSE_PREDICTION_INTERVALS = default("nodes")
 
 
 def solve_gait(

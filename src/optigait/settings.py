@@ -114,7 +114,8 @@ def _above(value, bound, strict: bool) -> bool:
 FIELDS: tuple[Field, ...] = (
     Field("speed", float, 1.1, "m/s", "average walking speed", flag="--speed", key="speed", low=0.0, high=MAX_SPEED, open_low=True),
     Field(
-        "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N)",
+        "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
+        "a prediction on more than the default is solved on the default first and continued from that solution",
         flag="--intervals", key="nodes", flag_aliases=("--nodes",), key_aliases=("intervals",), low=5,
     ),
     Field(
