@@ -96,9 +96,13 @@ def support_height(model: Model, q: np.ndarray, load_bw: float, iterations: int 
 
 
 def resample(traj: Trajectory, intervals: int) -> Trajectory:
-    """The same half (or full) cycle on another number of intervals: states by a cubic spline
-    in normalized time (not-a-knot ends), controls linearly between the interval midpoints
-    where they act.
+    """The same half (or full) cycle on another number of intervals: the states by a cubic
+    spline in normalized time (not-a-knot ends) through the old nodes, the controls (constant
+    over each interval, as the NLP has them) averaged over each new interval. Where the meshes
+    share nodes those keep their values exactly, and a control that is constant over a new
+    interval keeps its value, so refining by an integer factor and coarsening back returns the
+    original to the bit: a solve on a finer mesh that first solves the coarse one
+    (pipeline.refine) starts that from the coarse guess itself.
 
     A finer mesh's backward differences of linearly interpolated positions are the coarse
     velocities, constant between the old nodes and jumping at them, so the accelerations they
@@ -112,18 +116,31 @@ def resample(traj: Trajectory, intervals: int) -> Trajectory:
     old = traj.x.shape[0] - 1
     if old == intervals:
         return traj
-    t_old = np.linspace(0.0, 1.0, old + 1)
-    t_new = np.linspace(0.0, 1.0, intervals + 1)
-    x = CubicSpline(t_old, np.asarray(traj.x, dtype=float), axis=0)(t_new) if old > 1 else _linear(t_new, t_old, traj.x)
-    tu_old = (np.arange(old) + 0.5) / old
-    tu_new = (np.arange(intervals) + 0.5) / intervals
-    return Trajectory(x=x, u=_linear(tu_new, tu_old, traj.u), duration=traj.duration)
+    x_old = np.asarray(traj.x, dtype=float)
+    if old % intervals == 0:  # every new node is an old one
+        x = x_old[:: old // intervals].copy()
+    else:
+        t_old, t_new = np.linspace(0.0, 1.0, old + 1), np.linspace(0.0, 1.0, intervals + 1)
+        x = CubicSpline(t_old, x_old, axis=0)(t_new) if old > 1 else np.column_stack([np.interp(t_new, t_old, c) for c in x_old.T])
+        if intervals % old == 0:  # every old node is a new one
+            x[:: intervals // old] = x_old
+    return Trajectory(x=x, u=_interval_averages(np.asarray(traj.u, dtype=float), intervals), duration=traj.duration)
 
 
-def _linear(t_new, t_old, values) -> np.ndarray:
-    """Columns of ``values`` at ``t_new``, linear between ``t_old``; the end values held outside."""
-    values = np.asarray(values, dtype=float)
-    return np.column_stack([np.interp(t_new, t_old, values[:, i]) for i in range(values.shape[1])])
+def _interval_averages(u: np.ndarray, intervals: int) -> np.ndarray:
+    """A control constant over each of len(u) equal intervals, averaged over each of
+    ``intervals`` equal intervals of the same span; exactly the old value where it is constant
+    over a new interval."""
+    old = u.shape[0]
+    edges_old, edges_new = np.linspace(0.0, 1.0, old + 1), np.linspace(0.0, 1.0, intervals + 1)
+    overlap = np.minimum(edges_new[1:, None], edges_old[None, 1:]) - np.maximum(edges_new[:-1, None], edges_old[None, :-1])
+    overlap[overlap < 1e-9 / max(old, intervals)] = 0.0  # edges that coincide up to rounding share no span
+    weights = overlap / overlap.sum(axis=1, keepdims=True)
+    average = weights @ u
+    inside = weights > 0
+    lo = np.where(inside[:, :, None], u[None], np.inf).min(axis=1)
+    hi = np.where(inside[:, :, None], u[None], -np.inf).max(axis=1)
+    return np.where(lo == hi, lo, average)
 
 
 def at_speed(traj: Trajectory, state_names: list[str], advance: float, speed: float, duration_bounds: tuple[float, float]) -> Trajectory:

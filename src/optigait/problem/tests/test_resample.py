@@ -8,8 +8,8 @@ from optigait.transcription import Trajectory
 
 
 def _linear(nodes, duration=0.6):
-    """States linear in normalised time (exactly representable on any mesh); controls
-    sampled at the interval midpoints, where they act."""
+    """States linear in normalised time (exactly representable on any mesh); controls constant
+    over each interval, at the value of a linear signal at its midpoint."""
     tau = np.linspace(0.0, 1.0, nodes + 1)
     mid = (np.arange(nodes) + 0.5) / nodes
     x = np.column_stack([2.0 * tau, 1.0 - tau, np.full_like(tau, 0.3)])
@@ -18,17 +18,29 @@ def _linear(nodes, duration=0.6):
 
 
 @pytest.mark.parametrize("old, new", [(50, 20), (50, 25), (20, 80), (13, 7)])
-def test_linear_signals_are_reproduced(old, new):
+def test_linear_states_are_reproduced_and_controls_averaged(old, new):
     r = resample(_linear(old), new)
-    ref = _linear(new)
     assert r.x.shape == (new + 1, 3) and r.u.shape == (new, 2) and r.duration == 0.6
-    np.testing.assert_allclose(r.x, ref.x, atol=1e-12)
-    # inside the old midpoints interpolation is exact; outside, the end values are held
-    mid_old = (np.arange(old) + 0.5) / old
-    mid_new = (np.arange(new) + 0.5) / new
-    inside = (mid_new >= mid_old[0]) & (mid_new <= mid_old[-1])
-    np.testing.assert_allclose(r.u[inside], ref.u[inside], atol=1e-12)
-    np.testing.assert_allclose(r.u[~inside], _linear(old).u[[0 if m < 0.5 else -1 for m in mid_new[~inside]]], atol=0)
+    np.testing.assert_allclose(r.x, _linear(new).x, atol=1e-12)
+    # each new interval's control is the old piecewise-constant control's mean over its span
+    fine = 1000 * old * new
+    t = (np.arange(fine) + 0.5) / fine
+    signal = _linear(old).u[np.floor(t * old).astype(int)]
+    means = signal.reshape(new, -1, 2).mean(axis=1)
+    np.testing.assert_allclose(r.u, means, atol=1e-9)
+
+
+@pytest.mark.parametrize("old, factor", [(50, 4), (25, 2), (20, 3), (13, 7)])
+def test_refining_by_a_factor_and_back_is_exact(old, factor):
+    """What pipeline.refine relies on: the coarse solve of a finer-mesh prediction starts from
+    the very guess a solve on the coarse mesh would (iteration paths differ on an ulp)."""
+    rng = np.random.default_rng(old)
+    t = Trajectory(x=rng.normal(size=(old + 1, 4)), u=rng.normal(size=(old, 2)), duration=0.5)
+    fine = resample(t, old * factor)
+    assert np.array_equal(fine.x[::factor], t.x)
+    assert np.array_equal(fine.u, np.repeat(t.u, factor, axis=0))
+    back = resample(fine, old)
+    assert np.array_equal(back.x, t.x) and np.array_equal(back.u, t.u)
 
 
 def test_refining_twice_and_back_returns_the_original():
