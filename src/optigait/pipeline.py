@@ -120,15 +120,15 @@ def build_gait(
 # A solve from a converged solution of the same problem on a coarser mesh starts warm: IPOPT
 # keeps the point instead of pushing it into the bounds' interior, and starts the barrier at
 # 1e-6 instead of 0.1, which would first pull the solution apart. Tracking on 50 intervals
-# from the 25-interval solution: 171 iterations cold, 65 warm, the same objective (0.68686164).
+# from the 25-interval solution: 171 iterations cold, 55 warm, the same objective (0.68686164).
 FROM_COARSER_MESH = WARM_START
 
 # A prediction on more intervals than this first solves the same problem on this many (the
-# paper's mesh) and goes on from that solution (warm, FROM_COARSER_MESH). Straight from the
-# tracking guess, the finer the mesh the more iterations IPOPT needs (J2: 72 at 25 intervals,
-# 116 at 50, 172-246 at 200); from the 50-interval optimum J2 needed 64 at 200, J3 110, J7 63.
-# The fine solution is then the coarse optimum continued to the finer mesh, the same local
-# optimum on every mesh finer than this, which is what a mesh-convergence study compares.
+# paper's mesh) and goes on from that solution and its multipliers (warm, FROM_COARSER_MESH).
+# Straight from the tracking guess IPOPT needed 172-246 iterations for J2 at 200 intervals and
+# 233-301 for J4 (115 and 122 at 50); from the 50-interval optimum 72 and 112 (2026-12-15). The
+# fine solution is then the coarse optimum continued to the finer mesh, the same local optimum
+# on every mesh finer than this, which is what a mesh-convergence study compares.
 COARSE_PREDICTION_INTERVALS = default("nodes")
 
 
