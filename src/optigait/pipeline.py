@@ -169,13 +169,32 @@ def refine(
         nlp = build_gait(model, costs, settings, **problem)
         if coarse.converged:
             start = resample(Trajectory(x=coarse.states, u=coarse.controls[1:], duration=coarse.duration), span * settings.nodes)
-            sol = nlp.solve(start, progress=progress, label=label, kind=kind, ipopt={**FROM_COARSER_MESH, **(ipopt or {})},
-                            multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
-                            guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
+            sol = warm_or_cold(nlp, start, coarse, multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
+                               progress=progress, label=label, kind=kind, ipopt=ipopt,
+                               guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
         else:
             sol = nlp.solve(guess, progress=progress, label=label, kind=kind, ipopt=ipopt, guess_description=guess_description)
     sol.meta["coarse_solve"] = {k: coarse.meta.get(k) for k in ("nodes", "status", "converged", "iterations", "objective", "solve_time_s", "build_time_s")}
     return sol
+
+
+def warm_or_cold(nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multipliers: tuple | None = None, ipopt: dict | None = None, **options) -> Solution:
+    """``nlp`` solved from ``start``, a coarser mesh's solution ``coarse`` resampled: warm
+    (FROM_COARSER_MESH, and ``multipliers`` if given) for at most as many iterations per pass as
+    the coarse solve took, else cold from ``start`` (IPOPT's push into the interior and its own
+    barrier start). Warm, IPOPT crawls when the finer mesh's optimum lies far from the coarse one:
+    the tracking of the gait2de contact-damping variant went from 0.754 (25 intervals) towards
+    0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit; cold it took 195.
+    The cold solution's meta records the warm attempt (``warm_attempt``)."""
+    settings_limit = nlp.settings.ipopt()["max_iter"]
+    budget = max(1, min(int(coarse.meta["iterations"]), settings_limit))
+    warm = nlp.solve(start, ipopt={**(ipopt or {}), **FROM_COARSER_MESH, "max_iter": budget}, multipliers=multipliers, **options)
+    if warm.converged:
+        return warm
+    check_interrupt()
+    cold = nlp.solve(start, ipopt=ipopt, **options)
+    cold.meta["warm_attempt"] = {k: warm.meta.get(k) for k in ("status", "iterations", "objective", "solve_time_s")}
+    return cold
 
 
 def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: SolveResult, guess_description: str, kind: str) -> Solution:
@@ -247,9 +266,10 @@ def track(
         if coarse.converged:
             with deferred_interrupt():
                 guess = guess_from_solution(coarse, s, model)
+                nlp = build_gait(model, cost, s)
                 check_interrupt()
-                sol = solve_gait(model, cost, s, guess, progress=progress, label="track ", kind="track", ipopt=FROM_COARSER_MESH,
-                                 guess_description=f"{coarse.meta['guess']}, solved first on {COARSE_TRACKING_INTERVALS} intervals")
+                sol = warm_or_cold(nlp, guess, coarse, progress=progress, label="track ", kind="track",
+                                   guess_description=f"{coarse.meta['guess']}, solved first on {COARSE_TRACKING_INTERVALS} intervals")
             sol.meta["coarse_tracking"] = {k: coarse.meta[k] for k in ("iterations", "objective", "solve_time_s", "build_time_s", "nodes")}
             return sol
     return _track_from_data(model, s, w, cost, progress, "track ")

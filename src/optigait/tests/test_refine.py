@@ -30,3 +30,18 @@ def test_the_paper_mesh_is_solved_directly(model):
     settings = Settings(nodes=pipeline.COARSE_PREDICTION_INTERVALS // 5, tolerance=1e-6)
     sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, settings.nodes, settings.speed, 0.55), progress=None)
     assert "coarse_solve" not in sol.meta
+
+
+def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(model):
+    """pipeline.warm_or_cold: the warm attempt gets as many iterations as the coarse solve took
+    (one here), then the same start is solved cold; the cold solution records the attempt."""
+    from types import SimpleNamespace
+
+    settings = Settings(nodes=10, tolerance=1e-6)
+    nlp = pipeline.build_gait(model, [family_cost("J2")], settings)
+    start = data_guess(model, 10, settings.speed, 0.55)
+    sol = pipeline.warm_or_cold(nlp, start, SimpleNamespace(meta={"iterations": 1}), progress=None)
+    assert sol.converged
+    attempt = sol.meta["warm_attempt"]
+    assert attempt["iterations"] == 1 and "Maximum_Iterations_Exceeded" in attempt["status"]
+    assert sol.meta["ipopt_options"].get("warm_start_init_point", "no") == "no"
