@@ -168,7 +168,7 @@ def refine(
         check_interrupt()
         nlp = build_gait(model, costs, settings, **problem)
         if coarse.converged:
-            start = resample(Trajectory(x=coarse.states, u=coarse.controls[1:], duration=coarse.duration), span * settings.nodes)
+            start = resample(result.trajectory, span * settings.nodes)
             sol = warm_or_cold(nlp, start, coarse, multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
                                progress=progress, label=label, kind=kind, ipopt=ipopt,
                                guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
@@ -186,8 +186,7 @@ def warm_or_cold(nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multiplie
     the tracking of the gait2de contact-damping variant went from 0.754 (25 intervals) towards
     0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit; cold it took 195.
     The cold solution's meta records the warm attempt (``warm_attempt``)."""
-    settings_limit = nlp.settings.ipopt()["max_iter"]
-    budget = max(1, min(int(coarse.meta["iterations"]), settings_limit))
+    budget = max(1, min(int(coarse.meta["iterations"]), nlp.settings.max_iterations))
     warm = nlp.solve(start, ipopt={**(ipopt or {}), **FROM_COARSER_MESH, "max_iter": budget}, multipliers=multipliers, **options)
     if warm.converged:
         return warm

@@ -182,6 +182,11 @@ class Transcription(ABC):
         u = w[nyv : nyv + self.n * o.nu].reshape((o.nu, self.n), order="F").T
         return Trajectory(x=x, u=u, duration=duration)
 
+    @property
+    def _n_path(self) -> int:
+        """Path-constraint rows per interval."""
+        return len(self.ocp.path_lb) if self.ocp.path is not None else 0
+
     def resample_multipliers(self, coarse: "Transcription", lam_x, lam_g) -> tuple[np.ndarray, np.ndarray]:
         """Multipliers of ``coarse`` (the same OCP and scheme on another mesh) on this mesh: a
         start for a solve from ``coarse``'s solution resampled. The objective is a mean over
@@ -191,7 +196,7 @@ class Transcription(ABC):
         duration's multipliers do not depend on the mesh; the free positions before the first
         node have none."""
         o, c, ratio = self.ocp, coarse, coarse.n / self.n
-        shape = lambda t: (t.ocp.nx, t.ocp.nu, t.name, t._n_boundary, t._per_interval_rows)  # noqa: E731
+        shape = lambda t: (t.ocp.nx, t.ocp.nu, t.name, len(t.ocp.boundary_lb), t._n_path)  # noqa: E731
         if shape(c) != shape(self):
             raise ValueError("resample_multipliers: the coarse transcription is of another problem or scheme")
         lam_x, lam_g = np.asarray(lam_x, dtype=float).ravel(), np.asarray(lam_g, dtype=float).ravel()
@@ -206,11 +211,10 @@ class Transcription(ABC):
         y = columns(lam_x[c.n_before : nyv_c], c.ny, nodes_c, nodes_f) * ratio
         u = columns(lam_x[nyv_c : nyv_c + c.n * o.nu], o.nu, (np.arange(c.n) + 0.5) / c.n, (np.arange(self.n) + 0.5) / self.n) * ratio
         new_x = np.concatenate([np.zeros(self.n_before), y.ravel(order="F"), u.ravel(order="F"), lam_x[-1:]])
-        nd, nrow = len(c.residual_rows), self._n_boundary
+        nd, nrow = len(c.residual_rows), len(o.boundary_lb)
         defects = columns(lam_g[: c.n * nd], nd, mid_c, mid_f) * ratio
         boundary = lam_g[c.n * nd : c.n * nd + nrow]
-        n_path = c._per_interval_rows - nd
-        path = columns(lam_g[c.n * nd + nrow :], n_path, mid_c, mid_f) * ratio
+        path = columns(lam_g[c.n * nd + nrow :], self._n_path, mid_c, mid_f) * ratio
         return new_x, np.concatenate([defects.ravel(order="F"), boundary, path.ravel(order="F")])
 
     def states(self, before, y, h):
@@ -251,14 +255,12 @@ class Transcription(ABC):
         terms = o.stage_cost.map(n)(*stage_inputs)  # (n_terms, n)
         cost_terms = ca.sum2(terms) / n
         g_boundary = o.boundary(x[:, 0], x[:, -1], duration)
-        self._n_boundary = int(g_boundary.numel())
         self._n_defects = n * len(self.residual_rows)
         g = ca.vertcat(ca.vec(defects), g_boundary)
         path_lb, path_ub = np.zeros(0), np.zeros(0)
         if o.path is not None:
             g = ca.vertcat(g, ca.vec(o.path.map(n)(xe)))
             path_lb, path_ub = np.tile(o.path_lb, n), np.tile(o.path_ub, n)
-        self._per_interval_rows = len(self.residual_rows) + (len(o.path_lb) if o.path is not None else 0)
         self.nlp = {"x": w, "p": ca.vec(self._params), "f": ca.sum1(cost_terms), "g": g}
         self.cost_terms_function = ca.Function("cost_terms", [w, self.nlp["p"]], [cost_terms])
         self.defects_function = ca.Function("defects", [w], [ca.vec(defects)])

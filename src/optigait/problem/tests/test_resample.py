@@ -68,4 +68,3 @@ def test_refined_positions_imply_the_accelerations_of_the_signal():
     exact = -((2 * np.pi / duration) ** 2) * np.sin(2 * np.pi * np.linspace(0, 1, new + 1)[1:-1])
     peak = np.max(np.abs(exact))
     assert np.max(np.abs(accel - exact)) < 0.15 * peak
-
