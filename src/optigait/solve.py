@@ -331,6 +331,26 @@ def _warm_pass(transcription, last: _Pass, opts, progress, label, plain_interval
     return _ipopt_pass(transcription, last.w, restart_opts, progress, label, plain_interval_s, warm, functions, rescale_below)[0]
 
 
+def start_point(transcription: Transcription, guess: Trajectory, opts: dict) -> np.ndarray:
+    """``guess`` packed and clipped to the bounds; for a warm start (``warm_start_init_point``)
+    at least IPOPT's warm-start push inside them, as IPOPT would place it were the bounds not
+    relaxed. IPOPT relaxes each bound by ``bound_relax_factor`` (1e-8) before it pushes, so a
+    value on a bound stays there, and a resampled solution has activations exactly at 0 where
+    the spline passed below it: there a^p with p = 1 has the Hessian 0 * 0^-1 = NaN, and the
+    refinement of J1 and J5 stopped at its first iteration (Invalid_Number_Detected)."""
+    lo, hi = transcription.lbx, transcription.ubx
+    w = np.clip(transcription.pack(guess), lo, hi)
+    if opts.get("warm_start_init_point") != "yes":
+        return w
+    push, frac = opts.get("warm_start_bound_push", 1e-3), opts.get("warm_start_bound_frac", 1e-3)  # IPOPT's defaults
+    span = np.where(np.isfinite(lo) & np.isfinite(hi), hi - lo, np.inf)
+    for side, bound in ((1.0, lo), (-1.0, hi)):
+        k = np.isfinite(bound) & (lo < hi)  # a fixed variable stays where its bounds put it
+        inward = bound[k] + side * np.minimum(push * np.maximum(1.0, np.abs(bound[k])), frac * span[k])
+        w[k] = np.maximum(w[k], inward) if side > 0 else np.minimum(w[k], inward)
+    return w
+
+
 def solve(
     transcription: Transcription,
     guess: Trajectory,
@@ -366,7 +386,7 @@ def solve(
 def _solve(transcription, guess, ipopt, progress, label, objective_rtol, plain_interval_s, reuse, rescale, compile, multipliers) -> SolveResult:
     opts = dict(DEFAULT_IPOPT)
     opts.update(ipopt or {})
-    w0 = np.clip(transcription.pack(guess), transcription.lbx, transcription.ubx)
+    w0 = start_point(transcription, guess, opts)
     if "obj_scaling_factor" not in opts:
         opts["obj_scaling_factor"] = objective_scale(transcription, w0)
     t0 = time.perf_counter()
