@@ -102,8 +102,6 @@ def run_study(
 ) -> list[dict]:
     """Run every task not yet finished; return the metadata of all tasks in plan order. The
     finished ones are reported first; workers start only when something is left to solve."""
-    from distributed import as_completed
-
     folder = Path(folder)
     record = check_folder(folder, config)
     tasks = [t for v in config.variant_names for t in plan(config, v)]
@@ -131,21 +129,46 @@ def run_study(
     if not todo:
         return [results[t.key] for t in tasks]
     try:
-        futures, priority = {}, priorities(tasks)
-        for task in todo:
-            deps = [futures[key] for key in task.dependency_keys if key in futures]
-            futures[task.key] = client.submit(
-                run_task, task, str(where[task.variant]), config.to_dict(), *deps,
-                key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0, priority=priority[task.key],
-            )
-        by_key = {futures[t.key].key: t for t in todo}
-        for fut in as_completed(list(futures.values())):
-            report(by_key[fut.key], fut.result())
+        _dispatch(client, todo, priorities(tasks), lambda task, *deps: client.submit(
+            run_task, task, str(where[task.variant]), config.to_dict(), *deps,
+            key=f"optigait-{task.variant}-{task.id}-{time.time_ns()}", pure=False, retries=0,
+        ), report)
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
     return [results[t.key] for t in tasks]
+
+
+def _dispatch(client, todo: list[Task], priority: dict[str, int], submit, report) -> None:
+    """Hand the workers one task each, the next whenever one finishes: of the tasks whose guesses
+    are solved, the one most others wait for, then the plan's order. Submitted all at once,
+    Dask gave each worker its share of the ready tasks as soon as tracking finished and ran
+    each worker's share in its own order: the paper's study (v0.9.0) ran J1 from tracking, its
+    longest solve (428 iterations, 13.5 s), last, on one worker while the other stood idle for
+    its last 10 s."""
+    from distributed import as_completed
+
+    rank = {t.key: (-priority[t.key], i) for i, t in enumerate(todo)}
+    waiting = sorted(todo, key=lambda t: rank[t.key])
+    pending = {t.key for t in todo}
+    futures, by_key = {}, {}
+    running = as_completed()
+
+    def fill() -> None:
+        slots = max(1, sum(client.nthreads().values()))
+        for task in [t for t in waiting if not any(k in pending for k in t.dependency_keys)][: max(0, slots - running.count())]:
+            waiting.remove(task)
+            futures[task.key] = fut = submit(task, *[futures[k] for k in task.dependency_keys if k in futures])
+            by_key[fut.key] = task
+            running.add(fut)
+
+    fill()
+    for fut in running:
+        task = by_key[fut.key]
+        report(task, fut.result())
+        pending.discard(task.key)
+        fill()
 
 
 def _line(task_id: str, meta: dict) -> str:
