@@ -45,4 +45,3 @@ def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(mode
     attempt = sol.meta["warm_attempt"]
     assert attempt["iterations"] == 1 and "Maximum_Iterations_Exceeded" in attempt["status"]
     assert sol.meta["ipopt_options"].get("warm_start_init_point", "no") == "no"
-
