@@ -15,7 +15,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # MUMPS's BLAS threads only cost 
 
 from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.model import Model  # noqa: E402
-from optigait.pipeline import COARSE_PREDICTION_INTERVALS, Settings, guess_from_solution, solve_gait, track  # noqa: E402
+from optigait.pipeline import Settings, guess_from_solution, solve_gait, track  # noqa: E402
 from optigait.problem.costs import COST_FAMILY, family_cost  # noqa: E402
 
 
@@ -67,7 +67,7 @@ def _nodes_scan(model, meshes: list[int], costs: list[str], scheme: str, trackin
     """Time to a converged solution against the mesh: on meshes finer than the paper's the
     pipeline solves on 50 intervals first (pipeline.refine), so that solve counts too."""
     print(f"\nsolve time against nodes ({','.join(costs)}, from the tracking solution resampled; "
-          f"coarse = the {COARSE_PREDICTION_INTERVALS}-interval solve a finer mesh starts from):")
+          f"coarse = the {Settings().refine_from}-interval solve a finer mesh starts from):")
     print(f"{'nodes':>5s} {'cost':5s} {'status':28s} {'iter':>5s} {'coarse':>6s} {'build s':>8s} {'solve s':>8s} {'+coarse':>8s} {'ms/iter':>8s}")
     medians = {}
     for n in meshes:

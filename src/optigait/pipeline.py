@@ -23,7 +23,7 @@ from .problem.gait_data import GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
-from .settings import Settings, SettingsError, default  # noqa: F401  (SettingsError: imported from here by callers)
+from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
@@ -123,24 +123,21 @@ def build_gait(
 # from the 25-interval solution: 171 iterations cold, 55 warm, the same objective (0.68686164).
 FROM_COARSER_MESH = WARM_START
 
-# A prediction on more intervals than this first solves the same problem on this many (the
-# paper's mesh) and goes on from that solution and its multipliers (warm, FROM_COARSER_MESH).
-# Straight from the tracking guess IPOPT needed 172-246 iterations for J2 at 200 intervals and
-# 233-301 for J4 (115 and 122 at 50); from the 50-interval optimum 72 and 112 (2026-12-15). The
-# fine solution is then the coarse optimum continued to the finer mesh, the same local optimum
-# on every mesh finer than this, which is what a mesh-convergence study compares.
-COARSE_PREDICTION_INTERVALS = default("nodes")
-
-
 def solve_gait(
     model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, *,
     duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None, **solve_options,
 ) -> Solution:
     """Build, then solve from ``guess``; ``solve_options`` as ``GaitNLP.solve``. A prediction on
-    more than COARSE_PREDICTION_INTERVALS intervals is solved on that many first (``refine``)."""
+    more than ``settings.refine_from`` intervals is solved on that many first (``refine``).
+
+    Why by default (refine_from = 50, the paper's mesh): straight from the tracking guess IPOPT
+    needed 172-246 iterations for J2 at 200 intervals and 233-301 for J4 (115 and 122 at 50); from
+    the 50-interval optimum 72 and 112 (2026-12-15). The fine solution is then the coarse optimum
+    continued to the finer mesh, the same local optimum on every finer mesh, which is what a
+    mesh-convergence study compares; a direct solve lands in whichever optimum its path leads to."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
-    if solve_options.get("kind", "predict") == "predict" and settings.nodes > COARSE_PREDICTION_INTERVALS:
-        return refine(model, costs, settings, guess, COARSE_PREDICTION_INTERVALS, **problem, **solve_options)
+    if solve_options.get("kind", "predict") == "predict" and settings.nodes > settings.refine_from:
+        return refine(model, costs, settings, guess, settings.refine_from, **problem, **solve_options)
     return _solve_on_mesh(model, costs, settings, guess, problem, solve_options)
 
 

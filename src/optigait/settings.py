@@ -27,6 +27,9 @@ TRACKING_EFFORT_WEIGHT = 30.0
 # "auto": half for a left-right symmetric model, full otherwise (problem.gait.choose_cycle)
 CYCLE_CHOICES = ("auto", "half", "full")
 
+# the paper's mesh: the default mesh, and the mesh a finer prediction is first solved on
+PAPER_INTERVALS = 50
+
 COUNT_UNITS = ("intervals", "iterations")  # units that are counts: "a whole number of ..."
 
 
@@ -114,9 +117,14 @@ def _above(value, bound, strict: bool) -> bool:
 FIELDS: tuple[Field, ...] = (
     Field("speed", float, 1.1, "m/s", "average walking speed", flag="--speed", key="speed", low=0.0, high=MAX_SPEED, open_low=True),
     Field(
-        "nodes", int, 50, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
-        "a prediction on more than the default is solved on the default first and continued from that solution",
+        "nodes", int, PAPER_INTERVALS, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
+        "a prediction on more than --refine-from is solved on that many first",
         flag="--intervals", key="nodes", flag_aliases=("--nodes",), key_aliases=("intervals",), low=5,
+    ),
+    Field(
+        "refine_from", int, PAPER_INTERVALS, "intervals", "a prediction on more intervals than this is solved on this many first and continued "
+        "from that solution and its multipliers (pipeline.refine); as many as --intervals or more: solved directly",
+        flag="--refine-from", key="refine_from", low=5, recorded_at_default=False,
     ),
     Field(
         "scheme", str, "euler", "", "transcription scheme: euler (backward Euler, velocities the positions' differences), "

@@ -1,7 +1,7 @@
-"""A prediction on a mesh finer than pipeline.COARSE_PREDICTION_INTERVALS is solved on that
-mesh first and continued to the finer one from its solution (pipeline.refine). Here with the
-threshold lowered to 10 intervals so that both solves are small (J2 from Winter's kinematics:
-10 intervals, then 20; about 10 s on one core)."""
+"""A prediction on a mesh finer than the setting refine_from is solved on that mesh first and
+continued to the finer one from its solution (pipeline.refine). Here with refine_from lowered
+to 10 intervals so that both solves are small (J2 from Winter's kinematics: 10 intervals, then
+20; about 10 s on one core)."""
 
 import numpy as np
 
@@ -11,9 +11,8 @@ from optigait.problem.costs import family_cost
 from optigait.problem.guess import data_guess
 
 
-def test_a_finer_mesh_continues_the_coarse_optimum(model, monkeypatch):
-    monkeypatch.setattr(pipeline, "COARSE_PREDICTION_INTERVALS", 10)
-    settings = Settings(nodes=20, tolerance=1e-6)
+def test_a_finer_mesh_continues_the_coarse_optimum(model):
+    settings = Settings(nodes=20, tolerance=1e-6, refine_from=10)
     sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, 20, settings.speed, 0.55), progress=None, guess_description="data")
     coarse = sol.meta["coarse_solve"]
     assert coarse["nodes"] == 10 and coarse["converged"]
@@ -26,8 +25,8 @@ def test_a_finer_mesh_continues_the_coarse_optimum(model, monkeypatch):
     assert sol.meta["max_dynamics_defect"] < 1e-6
 
 
-def test_the_paper_mesh_is_solved_directly(model):
-    settings = Settings(nodes=pipeline.COARSE_PREDICTION_INTERVALS // 5, tolerance=1e-6)
+def test_a_mesh_no_finer_than_refine_from_is_solved_directly(model):
+    settings = Settings(nodes=10, tolerance=1e-6, refine_from=10)
     sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, settings.nodes, settings.speed, 0.55), progress=None)
     assert "coarse_solve" not in sol.meta
 

@@ -13,6 +13,7 @@ from optigait.study.config import StudyConfigError, config_from_dict
 BAD = {
     "speed": ("6", 6.0),
     "nodes": ("4", 4),
+    "refine_from": ("4", 4),
     "scheme": ("rk4", "rk4"),
     "tolerance": ("2", 2.0),
     "max_iterations": ("0", 0),
