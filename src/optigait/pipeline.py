@@ -154,7 +154,7 @@ def refine(
 ) -> Solution:
     """Solve on ``coarse_intervals`` (per half cycle) from ``guess`` resampled, then on the
     settings' mesh from that solution and its multipliers, warm (FROM_COARSER_MESH); straight
-    from ``guess`` if the coarse solve or the warm attempt does not converge. The fine solution's meta records the
+    from ``guess`` if the coarse solve does not converge. The fine solution's meta records the
     coarse solve (``coarse_solve``); its own iterations and times are the fine solve's."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
     span = half_cycles(solve_cycle(model, settings))
@@ -166,12 +166,8 @@ def refine(
         nlp = build_gait(model, costs, settings, **problem)
         if coarse.converged:
             start = resample(result.trajectory, span * settings.nodes)
-            # a failed warm attempt is solved again cold from the guess itself, as without the
-            # coarse mesh: J1's toe-landing optimum at 50 intervals (v0.9.0) resampled to 200 violates
-            # the dynamics by 749, its warm attempt ran out of its 428 iterations, and cold from there
-            # IPOPT took ~10 s per iteration; from the tracking guess 401 iterations, 50 s
             sol = warm_or_cold(nlp, start, coarse, multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
-                               cold=(guess, guess_description), progress=progress, label=label, kind=kind, ipopt=ipopt,
+                               progress=progress, label=label, kind=kind, ipopt=ipopt,
                                guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
         else:
             sol = nlp.solve(guess, progress=progress, label=label, kind=kind, ipopt=ipopt, guess_description=guess_description)
@@ -179,28 +175,22 @@ def refine(
     return sol
 
 
-def warm_or_cold(
-    nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multipliers: tuple | None = None, ipopt: dict | None = None,
-    cold: tuple[Trajectory, str] | None = None, **options,
-) -> Solution:
+def warm_or_cold(nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multipliers: tuple | None = None, ipopt: dict | None = None, **options) -> Solution:
     """``nlp`` solved from ``start``, a coarser mesh's solution ``coarse`` resampled: warm
     (FROM_COARSER_MESH, and ``multipliers`` if given) for at most as many iterations per pass as
-    the coarse solve took, else cold (IPOPT's push into the interior and its own barrier start)
-    from ``start``, or from ``cold`` = (guess, its description) if given. Warm, IPOPT crawls when
-    the finer mesh's optimum lies far from the coarse one: the tracking of the gait2de
-    contact-damping variant went from 0.754 (25 intervals) towards 0.685 at ~0.001 per 60
-    iterations and stopped at the 3000-iteration limit; cold from ``start`` it took 195.
+    the coarse solve took, else cold from ``start`` (IPOPT's push into the interior and its own
+    barrier start). Warm, IPOPT crawls when the finer mesh's optimum lies far from the coarse one:
+    the tracking of the gait2de contact-damping variant went from 0.754 (25 intervals) towards
+    0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit; cold it took 195.
     The cold solution's meta records the warm attempt (``warm_attempt``)."""
     budget = max(1, min(int(coarse.meta["iterations"]), nlp.settings.max_iterations))
     warm = nlp.solve(start, ipopt={**(ipopt or {}), **FROM_COARSER_MESH, "max_iter": budget}, multipliers=multipliers, **options)
     if warm.converged:
         return warm
     check_interrupt()
-    if cold is not None:
-        start, options["guess_description"] = cold
-    sol = nlp.solve(start, ipopt=ipopt, **options)
-    sol.meta["warm_attempt"] = {k: warm.meta.get(k) for k in ("status", "iterations", "objective", "solve_time_s")}
-    return sol
+    cold = nlp.solve(start, ipopt=ipopt, **options)
+    cold.meta["warm_attempt"] = {k: warm.meta.get(k) for k in ("status", "iterations", "objective", "solve_time_s")}
+    return cold
 
 
 def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: SolveResult, guess_description: str, kind: str) -> Solution:

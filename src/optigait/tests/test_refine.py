@@ -44,18 +44,3 @@ def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(mode
     attempt = sol.meta["warm_attempt"]
     assert attempt["iterations"] == 1 and "Maximum_Iterations_Exceeded" in attempt["status"]
     assert sol.meta["ipopt_options"].get("warm_start_init_point", "no") == "no"
-
-
-def test_a_refinement_that_goes_cold_starts_from_the_guess(model):
-    """With ``cold`` (refine passes the fine mesh's own guess) the cold solve after a failed warm
-    attempt is the direct solve from that guess: the same iterations and objective."""
-    from types import SimpleNamespace
-
-    settings = Settings(nodes=10, tolerance=1e-6)
-    nlp = pipeline.build_gait(model, [family_cost("J2")], settings)
-    guess = data_guess(model, 10, settings.speed, 0.55)
-    elsewhere = data_guess(model, 10, settings.speed, 0.65)
-    sol = pipeline.warm_or_cold(nlp, elsewhere, SimpleNamespace(meta={"iterations": 1}), cold=(guess, "data"), progress=None, guess_description="coarse")
-    direct = nlp.solve(guess, progress=None, guess_description="data")
-    assert sol.meta["warm_attempt"]["iterations"] == 1 and sol.meta["guess"] == "data"
-    assert sol.meta["iterations"] == direct.meta["iterations"] and sol.meta["objective"] == direct.meta["objective"]
