@@ -175,15 +175,22 @@ def refine(
     return sol
 
 
+# A warm start's budget, in the coarse solve's iterations. The refinements to 200 intervals
+# that converge warm took up to 1.9 times their 50-interval solve's iterations (J3 210 after 110,
+# J1 640 after 428; J2, J4..J8 0.5-0.9 times, 2026-12-15): with a budget of 1 times J3 went
+# cold, and J1 went cold into a start from which IPOPT took ~10 s per iteration.
+WARM_BUDGET_FACTOR = 2
+
+
 def warm_or_cold(nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multipliers: tuple | None = None, ipopt: dict | None = None, **options) -> Solution:
     """``nlp`` solved from ``start``, a coarser mesh's solution ``coarse`` resampled: warm
-    (FROM_COARSER_MESH, and ``multipliers`` if given) for at most as many iterations per pass as
-    the coarse solve took, else cold from ``start`` (IPOPT's push into the interior and its own
+    (FROM_COARSER_MESH, and ``multipliers`` if given) for at most WARM_BUDGET_FACTOR times as many
+    iterations per pass as the coarse solve took, else cold from ``start`` (IPOPT's push into the interior and its own
     barrier start). Warm, IPOPT crawls when the finer mesh's optimum lies far from the coarse one:
     the tracking of the gait2de contact-damping variant went from 0.754 (25 intervals) towards
     0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit; cold it took 195.
     The cold solution's meta records the warm attempt (``warm_attempt``)."""
-    budget = max(1, min(int(coarse.meta["iterations"]), nlp.settings.max_iterations))
+    budget = max(1, min(WARM_BUDGET_FACTOR * int(coarse.meta["iterations"]), nlp.settings.max_iterations))
     warm = nlp.solve(start, ipopt={**(ipopt or {}), **FROM_COARSER_MESH, "max_iter": budget}, multipliers=multipliers, **options)
     if warm.converged:
         return warm

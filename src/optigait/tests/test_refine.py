@@ -32,8 +32,9 @@ def test_a_mesh_no_finer_than_refine_from_is_solved_directly(model):
 
 
 def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(model):
-    """pipeline.warm_or_cold: the warm attempt gets as many iterations as the coarse solve took
-    (one here), then the same start is solved cold; the cold solution records the attempt."""
+    """pipeline.warm_or_cold: the warm attempt gets WARM_BUDGET_FACTOR times as many iterations as
+    the coarse solve took (one here), then the same start is solved cold; the cold solution
+    records the attempt."""
     from types import SimpleNamespace
 
     settings = Settings(nodes=10, tolerance=1e-6)
@@ -42,5 +43,5 @@ def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(mode
     sol = pipeline.warm_or_cold(nlp, start, SimpleNamespace(meta={"iterations": 1}), progress=None)
     assert sol.converged
     attempt = sol.meta["warm_attempt"]
-    assert attempt["iterations"] == 1 and "Maximum_Iterations_Exceeded" in attempt["status"]
+    assert attempt["iterations"] == pipeline.WARM_BUDGET_FACTOR and "Maximum_Iterations_Exceeded" in attempt["status"]
     assert sol.meta["ipopt_options"].get("warm_start_init_point", "no") == "no"
