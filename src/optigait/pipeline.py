@@ -137,7 +137,7 @@ def solve_gait(
     mesh-convergence study compares; a direct solve lands in whichever optimum its path leads to."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
     if solve_options.get("kind", "predict") == "predict" and settings.nodes > settings.refine_from:
-        return refine(model, costs, settings, guess, settings.refine_from, **problem, **solve_options)
+        return refine(model, costs, settings, guess, **problem, **solve_options)
     return _solve_on_mesh(model, costs, settings, guess, problem, solve_options)
 
 
@@ -148,16 +148,16 @@ def _solve_on_mesh(model: Model, costs: list[CostTerm], settings: Settings, gues
 
 
 def refine(
-    model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, coarse_intervals: int, *,
+    model: Model, costs: list[CostTerm], settings: Settings, guess: Trajectory, *,
     duration_bounds: tuple[float, float] | None = None, max_vertical_grf_bw: float | None = None,
     progress: TextIO | None = sys.stderr, label: str = "", guess_description: str = "", kind: str = "predict", ipopt: dict | None = None,
 ) -> Solution:
-    """Solve on ``coarse_intervals`` (per half cycle) from ``guess`` resampled, then on the
-    settings' mesh from that solution and its multipliers, warm (FROM_COARSER_MESH); straight
-    from ``guess`` if the coarse solve does not converge. The fine solution's meta records the
-    coarse solve (``coarse_solve``); its own iterations and times are the fine solve's."""
+    """Solve on ``settings.refine_from`` intervals (per half cycle) from ``guess`` resampled,
+    then on the settings' mesh from that solution and its multipliers, warm (FROM_COARSER_MESH);
+    straight from ``guess`` if the coarse solve does not converge. The fine solution's meta
+    records the coarse solve (``coarse_solve``); its own iterations and times are the fine solve's."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
-    span = half_cycles(solve_cycle(model, settings))
+    span, coarse_intervals = half_cycles(solve_cycle(model, settings)), settings.refine_from
     with deferred_interrupt():
         coarse_nlp = build_gait(model, costs, dataclasses.replace(settings, nodes=coarse_intervals), **problem)
         result = coarse_nlp.result(resample(guess, span * coarse_intervals), progress=progress, label=f"{label}coarse ", kind=kind, ipopt=ipopt)
@@ -185,10 +185,11 @@ WARM_BUDGET_FACTOR = 2
 def warm_or_cold(nlp: GaitNLP, start: Trajectory, coarse: Solution, *, multipliers: tuple | None = None, ipopt: dict | None = None, **options) -> Solution:
     """``nlp`` solved from ``start``, a coarser mesh's solution ``coarse`` resampled: warm
     (FROM_COARSER_MESH, and ``multipliers`` if given) for at most WARM_BUDGET_FACTOR times as many
-    iterations per pass as the coarse solve took, else cold from ``start`` (IPOPT's push into the interior and its own
-    barrier start). Warm, IPOPT crawls when the finer mesh's optimum lies far from the coarse one:
-    the tracking of the gait2de contact-damping variant went from 0.754 (25 intervals) towards
-    0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit; cold it took 195.
+    iterations per pass as the coarse solve took, else cold from ``start`` (IPOPT's push into the
+    interior and its own barrier start). Warm, IPOPT crawls when the finer mesh's optimum lies far
+    from the coarse one: the tracking of the gait2de contact-damping variant went from 0.754 (25
+    intervals) towards 0.685 at ~0.001 per 60 iterations and stopped at the 3000-iteration limit;
+    cold it took 195.
     The cold solution's meta records the warm attempt (``warm_attempt``)."""
     budget = max(1, min(WARM_BUDGET_FACTOR * int(coarse.meta["iterations"]), nlp.settings.max_iterations))
     warm = nlp.solve(start, ipopt={**(ipopt or {}), **FROM_COARSER_MESH, "max_iter": budget}, multipliers=multipliers, **options)

@@ -149,8 +149,7 @@ def _dispatch(client, todo: list[Task], priority: dict[str, int], submit, report
     its last 10 s."""
     from distributed import as_completed
 
-    rank = {t.key: (-priority[t.key], i) for i, t in enumerate(todo)}
-    waiting = sorted(todo, key=lambda t: rank[t.key])
+    waiting = sorted(todo, key=lambda t: -priority[t.key])  # a stable sort: ties keep the plan's order
     pending = {t.key for t in todo}
     futures, by_key = {}, {}
     running = as_completed()
