@@ -25,22 +25,11 @@ from .transcription import Trajectory, Transcription
 
 SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
 
-# MUMPS's workspace over its estimate, in per cent (IPOPT's default 1000). MUMPS allocates the
-# workspace at every factorisation; glibc serves a block above 32 MiB by a fresh mmap, so from
-# ~100 intervals on IPOPT's 11-fold workspace (62 MB at 100, 130 MB at 200) was mapped and
-# page-faulted anew every time: 3 and 8-10 ms of system time per iteration (of ~45 and ~95).
-# With 50 % the 200-interval workspace is ~17 MB and reused; a factorisation that needs more
-# fails with INFO(1) = -9 and IPOPT retries it with the percentage doubled
-# (tests/test_mumps_memory.py). The factors agree to rounding, not to the bit (MUMPS lays
-# out its work by the space it has), so paths that amplify rounding move as after any change.
-MUMPS_MEM_PERCENT = 50
-
 DEFAULT_IPOPT = {
     "tol": default("tolerance"),
     "constr_viol_tol": 1e-8,
     "max_iter": default("max_iterations"),
     "linear_solver": "mumps",
-    "mumps_mem_percent": MUMPS_MEM_PERCENT,
     "hessian_approximation": "exact",
     "mu_strategy": "adaptive",
     "print_level": 0,
