@@ -69,25 +69,24 @@ def _nodes_scan(model, meshes: list[int], costs: list[str], scheme: str, trackin
     print(f"\nsolve time against nodes ({','.join(costs)}, from the tracking solution resampled; "
           f"coarse = the {Settings().refine_from}-interval solve a finer mesh starts from):")
     print(f"{'nodes':>5s} {'cost':5s} {'status':28s} {'iter':>5s} {'coarse':>6s} {'build s':>8s} {'solve s':>8s} {'+coarse':>8s} {'ms/iter':>8s}")
-    medians, per_cost = {}, {cost: {} for cost in costs}
+    per_cost = {cost: {} for cost in costs}
     for n in meshes:
-        times = []
         for cost in costs:
             m = _solve(model, cost, Settings(nodes=n, scheme=scheme), tracking, extra).meta
             coarse = m.get("coarse_solve") or {}
             total = m["solve_time_s"] + (coarse.get("solve_time_s") or 0.0)
-            times.append(total)
             per_cost[cost][n] = total
             print(f"{n:5d} {cost:5s} {m['status']:28s} {m['iterations']:5d} {coarse.get('iterations') or 0:6d} {m['build_time_s']:8.2f} "
                   f"{m['solve_time_s']:8.2f} {total:8.2f} {1e3 * m['solve_time_s'] / max(m['iterations'], 1):8.1f}")
-        medians[n] = statistics.median(times)
+    medians = {n: statistics.median(per_cost[cost][n] for cost in costs) for n in meshes}
     first = meshes[0]
     for n in meshes:
         print(f"{n:5d} intervals: median time to solution {medians[n]:7.2f} s, {medians[n] / medians[first]:5.1f} times {first}'s for {n / first:4.1f} times the intervals")
     # the median of a few costs is itself a sample of chaotic iteration counts: each cost's own growth
+    factors = " / ".join(f"{n / first:g}" for n in meshes)
     for cost, totals in per_cost.items():
         growth = " / ".join(f"{totals[n] / totals[first]:.1f}" for n in meshes)
-        print(f"{cost:5s} time to solution against its {first}-interval one: {growth} (intervals {' / '.join(f'{n / first:g}' for n in meshes)} times)")
+        print(f"{cost:5s} time to solution against its {first}-interval one: {growth} (intervals {factors} times)")
 
 
 def _solve(model, cost, settings, tracking, extra):
