@@ -1,3 +1,3 @@
 """optigait: predict human gait from an optimality principle (Ackermann & van den Bogert 2010)."""
 
-__version__ = "0.9.0"
+__version__ = "0.10.0"

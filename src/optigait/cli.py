@@ -190,7 +190,42 @@ def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict |
     print(where, file=sys.stderr if args.json else sys.stdout)
     if args.json:
         sys.stdout.write((out / META_FILE).read_text())
-    return 0 if m["converged"] else 1
+    line, code = verdict_line(sol)
+    print(line, file=sys.stderr if args.json else sys.stdout)
+    return code
+
+
+# exit statuses: 0 converged and plausible, 1 not converged, 2 bad input, 3 converged but implausible
+IMPLAUSIBLE = 3
+
+
+def verdict_line(sol) -> tuple[str, int]:
+    """The last line of a solve, and its exit status."""
+    from .analysis.plausibility import first_finding
+
+    if not sol.converged:
+        return f"not converged: {sol.meta.get('status')}", 1
+    if sol.plausible:
+        return f"converged, plausible: {len(sol.meta['plausibility']['checks'])} checks passed", 0
+    return f"converged, implausible: {first_finding(sol.meta.get('plausibility'))}", IMPLAUSIBLE
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    """The plausibility verdict of a result folder, recomputed with the folder's own model."""
+    from .analysis.plausibility import folder_verdict
+    from .results import SolutionError
+
+    try:
+        sol, verdict = folder_verdict(args.dir)
+    except SolutionError as exc:
+        raise UsageError(f"DIR: {exc}") from None
+    for c in verdict["checks"]:
+        print(f"{'ok  ' if c['passed'] else 'FAIL'} {c['check']}: {c['text']}")
+    if not sol.converged:
+        print(f"note: the solve did not converge ({sol.meta.get('status')})")
+    failed = len(verdict["findings"])
+    print(f"{args.dir}: " + ("plausible" if not failed else f"implausible ({failed} of {len(verdict['checks'])} checks failed)"))
+    return 0 if not failed else IMPLAUSIBLE
 
 
 def _coarse_words(meta: dict) -> str:
@@ -298,7 +333,24 @@ def _baseline(args: argparse.Namespace, model, cost: str):
     costs = sol.meta.get("problem", {}).get("costs") or [{}]
     if costs[0].get("name") not in (None, cost):
         raise UsageError(f"--baseline: '{args.baseline}' was solved with cost {costs[0].get('name')}, this prediction uses {cost}")
+    _plausible_baseline(args.baseline, sol)
     return sol
+
+
+def _plausible_baseline(folder: str, sol) -> None:
+    """A baseline is what a prediction is measured against: it must be a gait (verdict
+    recomputed with the baseline folder's own model, so folders of earlier versions work too)."""
+    from .analysis.plausibility import first_finding, folder_verdict
+    from .results import SolutionError
+
+    try:
+        _, verdict = folder_verdict(folder)
+    except SolutionError as exc:
+        raise UsageError(f"--baseline: '{folder}': cannot check its plausibility: {exc}") from None
+    if not verdict["plausible"]:
+        raise UsageError(f"--baseline: '{folder}' is implausible: {first_finding(verdict)}")
+    if not sol.converged:
+        raise UsageError(f"--baseline: '{folder}' did not converge ({sol.meta.get('status')})")
 
 
 def _comparison(model, sol, baseline, args: argparse.Namespace) -> tuple[dict, list[str]]:
@@ -598,6 +650,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_study)
 
     _add_sweep_parser(sub)
+
+    p = sub.add_parser("check", help="is a result folder a gait that could happen? (exit 0 plausible, 3 implausible)")
+    p.add_argument("dir", help="result folder (of any optigait version that records its model parameters)")
+    p.set_defaults(func=cmd_check)
 
     for name, func, text in (
         ("plot", cmd_plot, "draw the figures of a result folder"),

@@ -15,6 +15,7 @@ import numpy as np
 import scipy
 
 from . import __version__
+from .analysis.plausibility import plausibility
 from .cache import cache_dir
 from .model import Model
 from .problem.costs import CostTerm, tracking_cost
@@ -233,7 +234,9 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "versions": versions(),
         "units": {"time": "s", **model.units},  # of every column of trajectory.csv
     }
-    return Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
+    sol = Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
+    sol.meta["plausibility"] = plausibility(model, sol)
+    return sol
 
 
 # ---------------------------------------------------------------------- tracking

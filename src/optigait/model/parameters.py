@@ -125,6 +125,8 @@ class Contact:
     toe_x: float  # m, foot frame
     sole_y: float  # m, foot frame
     n_elements: int
+    tension_smoothing: float  # 1: width of the ramp on eq. (2)'s damping factor (model/contact.py)
+    tension: str  # "none": the ground never pulls (ours, model/contact.py); "paper": eq. (2) as printed
 
     @property
     def points(self) -> list[tuple[float, float]]:
@@ -255,14 +257,11 @@ class Parameters:
         return d
 
     def digest(self) -> str:
-        """A short hash of every number of the dynamics, for checking that a trajectory belongs
-        to this model. The metabolic numbers are left out: they change no trajectory's
-        dynamics, only the metabolic cost and the cost of transport computed from it, and
-        solution.json records them beside the digest (to_dict). Leaving them out keeps the
-        digest of results, tracking caches and studies made before they existed."""
-        d = self.to_dict()
-        d.pop("metabolics")
-        text = json.dumps(d, sort_keys=True)
+        """A short hash of every number the model uses, for checking that a trajectory belongs
+        to this model, and as the key of caches and finished study solves. The metabolic
+        numbers are in it too: they change the metabolic cost, its optima and the cost of
+        transport, so a changed metabolic parameter must not find a solve made without it."""
+        text = json.dumps(self.to_dict(), sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -325,7 +324,10 @@ _CONTACT_DIMS = {
     "heel_x": "length",
     "toe_x": "length",
     "sole_y": "length",
+    "tension_smoothing": "dimensionless",
 }
+# contact.tension: what eq. (2) does when a penetrating element rises faster than 1/damping
+TENSION_LAWS = ("none", "paper")
 
 
 def _table(doc: dict, key: str, where: str) -> dict:
@@ -405,11 +407,13 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
     )
 
     con_tab = _table(doc, "contact", origin)
-    con = _flat_table(con_tab, _CONTACT_DIMS, "contact", extra=("n_elements",))
+    con = _flat_table(con_tab, _CONTACT_DIMS, "contact", extra=("n_elements", "tension"))
     n_el = con_tab.get("n_elements")
     if isinstance(n_el, bool) or not isinstance(n_el, int) or n_el < 1:
         raise ParameterError(f"field 'contact.n_elements': must be a whole number >= 1, got {n_el!r}")
-    contact = Contact(n_elements=n_el, **con)
+    if "tension" not in con_tab:
+        raise ParameterError(f"field 'contact.tension': missing (allowed: {', '.join(TENSION_LAWS)}; \"none\" is the packaged model's)")
+    contact = Contact(n_elements=n_el, tension=con_tab["tension"], **con)
 
     params = Parameters(
         name=str(model.get("name", "unnamed")),
@@ -501,8 +505,10 @@ def validate(p: Parameters) -> None:
                 raise ParameterError(f"field '{where}.{key}' ({m.name}): must be > 0, got {value!r}")
     _validate_metabolics(p.metabolics)
     c = p.contact
-    for key in ("stiffness", "friction_velocity", "penetration_smoothing"):
+    for key in ("stiffness", "friction_velocity", "penetration_smoothing", "tension_smoothing"):
         _positive(getattr(c, key), f"contact.{key}")
+    if c.tension not in TENSION_LAWS:
+        raise ParameterError(f"field 'contact.tension': unknown law {c.tension!r} (allowed: {', '.join(TENSION_LAWS)})")
     for key in ("damping", "friction_coefficient"):
         _nonnegative(getattr(c, key), f"contact.{key}")
     if not c.toe_x > c.heel_x:
@@ -558,3 +564,34 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
 def default_parameter_text() -> str:
     """The packaged parameter file, to copy and edit."""
     return resources.files("optigait.model").joinpath("data", DEFAULT_FILE).read_text(encoding="utf-8")
+
+
+# what a record made before a Contact field existed meant by it: the law of its time
+_CONTACT_BEFORE = {"tension": "paper", "tension_smoothing": 0.005}
+
+
+def parameters_from_record(record: dict, origin: str = "<record>") -> Parameters:
+    """Parameters from ``Parameters.to_dict()`` as solution.json holds it (SI units): the
+    model a result folder was made with, also for folders made before a field existed."""
+    try:
+        con = {**_CONTACT_BEFORE, **record["contact"]}
+        params = Parameters(
+            name=str(record["name"]),
+            gravity=float(record["gravity"]),
+            segments={k: Segment(**v) for k, v in record["segments"].items()},
+            joints={k: JointPassive(**v) for k, v in record["joints"].items()},
+            muscle_model=MuscleModel(**record["muscle_model"]),
+            muscles=tuple(Muscle(**m) for m in record["muscles"]),
+            contact=Contact(**con),
+            metabolics=Metabolics(**record["metabolics"]),
+            sided_segments={k: Segment(**v) for k, v in record.get("sided_segments", {}).items()},
+            sided_joints={k: JointPassive(**v) for k, v in record.get("sided_joints", {}).items()},
+            devices={k: Device(**v) for k, v in record.get("devices", {}).items()},
+            paralysed=tuple(record.get("paralysed", ())),
+            removed=tuple(record.get("removed", ())),
+            source=origin,
+        )
+    except (KeyError, TypeError, AttributeError) as exc:
+        raise ParameterError(f"{origin}: not a complete parameter record ({type(exc).__name__}: {exc})") from None
+    validate(params)
+    return params

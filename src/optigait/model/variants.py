@@ -8,6 +8,7 @@ a unit, or a factor:
     muscles.vasti.f_max=x0.5          "x" scales the current value (both legs)
     muscles.vasti_r.f_max=x0.5        one leg only
     contact.n_elements=2              whole numbers and dimensionless fields need no unit
+    contact.tension=paper             eq. (2) as printed (default none: the ground never pulls)
     devices.afo_r.stiffness=200N*m/rad   interventions (model/interventions.py): devices,
     muscles.soleus_r.paralysed=true      paralysed or removed muscles, one leg's segment or
     segments.foot_r.mass=0.8kg           joint, whole-body scaling
@@ -49,6 +50,7 @@ from .parameters import (
     SEGMENT_NAMES,
     SIDED_JOINTS,
     SIDES,
+    TENSION_LAWS,
     ParameterError,
     Parameters,
     validate,
@@ -106,7 +108,7 @@ _RECORDS = {
     "muscles": ({**_MUSCLE_DIMS, **{f: "flag" for f in FLAGS}}, MUSCLE_GROUPS + tuple(f"{g}_{s}" for g in MUSCLE_GROUPS for s in SIDES), "muscle"),
 }
 _FLAT = {
-    "muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count"}, "environment": {"gravity": "acceleration"},
+    "muscle_model": _MUSCLE_MODEL_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "count", "tension": "law"}, "environment": {"gravity": "acceleration"},
     "metabolics": _METABOLIC_DIMS, "body": _BODY_DIMS,
 }
 _ALLOWED = (
@@ -154,7 +156,7 @@ def parse_override(path: str, raw: Any) -> Override:
     """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI."""
     path = path.strip()
     dim, _ = _dims(path)
-    if dim in ("flag", "joint", "factor"):
+    if dim in ("flag", "joint", "factor", "law"):
         return _parse_word(path, dim, raw)
     text = str(raw).strip() if not isinstance(raw, bool) else None
     if text is None or text == "":
@@ -192,6 +194,10 @@ def _parse_word(path: str, dim: str, raw: Any) -> Override:
         if text.lower() not in _TRUE + _FALSE:
             raise ParameterError(f"--set {path}: write true or false, got {text!r}")
         return Override(path, text, value=text.lower() in _TRUE)
+    if dim == "law":
+        if text not in TENSION_LAWS:
+            raise ParameterError(f"--set {path}: unknown law {text!r} (allowed: {', '.join(TENSION_LAWS)})")
+        return Override(path, text, value=text)
     if dim == "joint":
         if text not in SIDED_JOINTS:
             raise ParameterError(f"--set {path}: unknown joint {text!r} (allowed: {', '.join(SIDED_JOINTS)})")
@@ -230,7 +236,7 @@ def apply_override(params: Parameters, o: Override) -> Parameters:
     if head in ("muscle_model", "contact", "metabolics"):
         record = getattr(params, head)
         key = parts[1]
-        new = o.new_value(getattr(record, key))
+        new = o.value if key == "tension" else o.new_value(getattr(record, key))
         if key == "n_elements":
             new = int(new)
         return dataclasses.replace(params, **{head: dataclasses.replace(record, **{key: new})})

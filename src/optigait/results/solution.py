@@ -50,6 +50,17 @@ class Solution:
         return bool(self.meta.get("converged", False))
 
     @property
+    def plausible(self) -> bool | None:
+        """The verdict of ``analysis.plausibility`` (None: the folder predates it; ``optigait
+        check`` computes it for any folder)."""
+        return (self.meta.get("plausibility") or {}).get("plausible")
+
+    @property
+    def usable(self) -> bool:
+        """Converged and plausible: an answer, not only a solver's stopping point."""
+        return self.converged and self.plausible is True
+
+    @property
     def intervals(self) -> int:
         """N: the solution has N intervals, N + 1 nodes (rows)."""
         return self.states.shape[0] - 1

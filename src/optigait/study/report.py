@@ -100,6 +100,9 @@ def comparison(rows: list[dict]) -> list[str]:
     failed = [r["task"] for r in rows if not r["converged"]]
     if failed:
         lines.append(f"Failed or not converged, never used as a result: {', '.join(failed)}.")
+    implausible = [f"{r['task']} ({r['findings']})" for r in rows if r["converged"] and r["plausible"] is not True]
+    if implausible:
+        lines.append(f"Converged but implausible, never used as a result: {'; '.join(implausible)}.")
     return lines
 
 
@@ -112,7 +115,7 @@ def _knee_classes(rows: list[dict]) -> list[str]:
         r = best.get(cost)
         if r is None:
             if any(row["cost"] == cost for row in rows):
-                lines.append(f"{cost}: no converged solution, so no verdict (paper: {paper}).")
+                lines.append(f"{cost}: no converged and plausible solution, so no verdict (paper: {paper}).")
             continue
         knee = r["peak_stance_knee_flexion_deg"]
         if knee is None:
@@ -163,7 +166,7 @@ def _guesses(rows: list[dict]) -> list[str]:
     """Which costs reached different optima from the two guesses."""
     two = {}
     for r in rows:
-        if r["converged"] and r["objective"] is not None and r["cost"] not in ("tracking",):
+        if r["converged"] and r["plausible"] is True and r["objective"] is not None and r["cost"] not in ("tracking",):
             two.setdefault(r["cost"], []).append(r["objective"])
     diff = [c for c, objs in two.items() if len(objs) > 1 and (max(objs) - min(objs)) > 1e-3 * abs(min(objs))]
     same = [c for c, objs in two.items() if len(objs) > 1 and c not in diff]

@@ -14,6 +14,8 @@ SOLVE_COLUMNS = {
     "guess": "initial guess",
     "status": "IPOPT status",
     "converged": "converged",
+    "plausible": "plausible",
+    "findings": "implausible because",
     "objective": "objective",
     "iterations": "iterations",
     "solve_time_s": "solve time (s)",
@@ -59,6 +61,7 @@ VARIANT_COLUMNS = {
     "trunk_lean_mean_deg": "mean trunk lean (deg, + forward)",
     "peak_vasti_activation": "peak Vasti activation (0–1)",
     "converged_solves": "converged solves",
+    "implausible_solves": "of them implausible (never kept)",
 }
 OVERRIDE_COLUMNS = {"variant": "variant", "overrides": "parameter overrides", "description": "source"}
 TABLE1_COLUMNS = {"cost": "cost", "p": "exponent p", "weights": "weight of muscle i"}

@@ -24,7 +24,7 @@ from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, k
 from .tasks import VARIANTS, variant_folder
 
 COLUMNS = (
-    "variant", "cost", "kept_task", "converged_solves", "objective", "peak_stance_knee_flexion_deg", "knee_class",
+    "variant", "cost", "kept_task", "converged_solves", "implausible_solves", "objective", "peak_stance_knee_flexion_deg", "knee_class",
     "paper_class", "agrees_with_paper", "kept_by_first_pass", "restarts_lowered_objective_pct", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern",
     "contact_to_foot_flat_ms", "trunk_lean_mean_deg", "peak_vasti_activation", "peak_tibialis_ant_activation_at_contact",
 )
@@ -40,7 +40,7 @@ def first_pass_choice(rows: list[dict]) -> dict[str, str]:
     re-scaled restarts): the lowest first-pass objective among the converged solves."""
     out = {}
     for r in rows:
-        if r["converged"] and r["first_pass_objective"] is not None:
+        if r["converged"] and r["plausible"] is True and r["first_pass_objective"] is not None:
             best = out.get(r["cost"])
             if best is None or r["first_pass_objective"] < best[1]:
                 out[r["cost"]] = (r["task"], r["first_pass_objective"])
@@ -58,6 +58,7 @@ def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[st
         for cost in config.costs:
             r = best.get(cost)
             n_ok = sum(1 for row in rows if row["cost"] == cost and row["converged"])
+            n_bad = sum(1 for row in rows if row["cost"] == cost and row["converged"] and row["plausible"] is not True)
             knee = r["peak_stance_knee_flexion_deg"] if r else None
             ours = None if knee is None else "flexed" if knee >= KNEE_FLEXION_THRESHOLD_DEG else "straight"
             paper = _paper_class(cost)
@@ -66,6 +67,7 @@ def variant_rows(folder: Path, config: StudyConfig) -> tuple[list[dict], dict[st
                 "cost": cost,
                 "kept_task": r["task"] if r else None,
                 "converged_solves": n_ok,
+                "implausible_solves": n_bad,
                 "objective": r["objective"] if r else None,
                 "peak_stance_knee_flexion_deg": knee,
                 "knee_class": ours,

@@ -27,8 +27,9 @@ MEASURES = (
 # construction for a half-cycle solve, the point of a full-cycle one
 SIDE_COLUMNS = tuple(f"{m}_{side}" for m in SIDE_MEASURES for side in ("r", "l")) + tuple(f"asymmetry_{m}_pct" for m in SIDE_MEASURES)
 COLUMNS = (
-    "task", "cost", "p", "weighting", "guess", "status", "converged", "objective", "first_pass_objective", "objective_relative_change",
-    "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES, "half_cycle_duration_s", "cycle", *SIDE_COLUMNS,
+    "task", "cost", "p", "weighting", "guess", "status", "converged", "plausible", "findings", "objective", "first_pass_objective",
+    "objective_relative_change", "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES,
+    "half_cycle_duration_s", "cycle", *SIDE_COLUMNS,
 )
 
 # the paper's section 4: stance knee flexion of 20 deg or more for these costs, straight-legged for the others
@@ -52,7 +53,7 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             p, weighting = getattr(cost, "exponent", None), getattr(cost, "weighting", None)  # None: not Eq. 9
         else:
             p, weighting = None, None
-        m = _metrics(model, folder, task.id, meta)
+        m, verdict = _measures(model, folder, task.id, meta)
         rows.append({
             "task": task.id,
             "cost": task.cost or "tracking",
@@ -61,6 +62,7 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             "guess": task.guess or "Winter kinematics",
             "status": meta.get("status"),
             "converged": bool(meta.get("converged", False)),
+            **verdict_columns(verdict),
             "objective": meta.get("objective"),
             "iterations": meta.get("iterations"),
             "solve_time_s": meta.get("solve_time_s"),
@@ -85,26 +87,41 @@ def _side_columns(m: dict) -> dict:
     return out
 
 
-def _metrics(model, folder: Path, task_id: str, meta: dict) -> dict:
-    """Gait metrics recomputed from the saved trajectory (so a report rebuilt with a newer
-    optigait uses its definitions); the solve-time metrics when there is no trajectory."""
+def _measures(model, folder: Path, task_id: str, meta: dict) -> tuple[dict, dict | None]:
+    """Gait metrics and the plausibility verdict recomputed from the saved trajectory (so a
+    report rebuilt with a newer optigait uses its definitions); the solve's own records when
+    there is no trajectory of this model (no verdict at all for a failed solve)."""
     from ..analysis.metrics import gait_metrics
+    from ..analysis.plausibility import plausibility
     from ..results import SolutionError, load_solution
 
     try:
-        return gait_metrics(model, load_solution(task_folder(folder, task_id), model)).as_dict()
-    except (SolutionError, ValueError, IndexError):
-        return meta.get("metrics", {}) or {}
+        sol = load_solution(task_folder(folder, task_id), model)
+    except SolutionError:
+        return meta.get("metrics", {}) or {}, meta.get("plausibility")
+    try:
+        metrics = gait_metrics(model, sol).as_dict()
+    except (ValueError, IndexError):
+        metrics = meta.get("metrics", {}) or {}
+    return metrics, plausibility(model, sol)
+
+
+def verdict_columns(verdict: dict | None) -> dict:
+    """``plausible`` (True, False, or None: no verdict) and ``findings`` (the failed checks' texts)."""
+    if not verdict:
+        return {"plausible": None, "findings": "no verdict (no trajectory)"}
+    return {"plausible": bool(verdict["plausible"]), "findings": "; ".join(f["text"] for f in verdict["findings"])}
 
 
 def choose_kept(rows: list[dict]) -> None:
-    """Per cost, keep the converged solve with the lowest objective; the other converged
-    solves of that cost are local minima. Failed or non-converged solves are never kept."""
+    """Per cost, keep the converged and plausible solve with the lowest objective; the other
+    converged and plausible solves of that cost are local minima. Failed, non-converged and
+    implausible solves are never kept (they stay in summary.csv and the report, marked)."""
     by_cost: dict[str, list[dict]] = {}
     for r in rows:
         by_cost.setdefault(r["cost"], []).append(r)
     for group in by_cost.values():
-        ok = [r for r in group if r["converged"] and r["objective"] is not None]
+        ok = [r for r in group if r["converged"] and r["plausible"] is True and r["objective"] is not None]
         if not ok:
             continue
         best = min(ok, key=lambda r: r["objective"])

@@ -17,7 +17,7 @@ from ..plots.save import save_figure
 from . import html as html_parts
 from . import report_text
 from .config import StudyConfig
-from .summary import _metrics, write_rows
+from .summary import _measures, verdict_columns, write_rows
 from .tasks import plan, task_folder
 
 # measure -> its label with unit (speeds.csv's column, the figure's axis)
@@ -30,9 +30,9 @@ MEASURES = {
     "peak_stance_knee_flexion_deg": "peak stance knee flexion (deg)",
     "impact_peak_grf_bw": "impact peak of vertical GRF (BW)",
 }
-COLUMNS = ("cost", "speed_m_s", "converged", "objective", *MEASURES, "iterations", "solve_time_s", "task", "guess_task", "status")
+COLUMNS = ("cost", "speed_m_s", "converged", "plausible", "objective", *MEASURES, "iterations", "solve_time_s", "task", "guess_task", "status")
 HEADERS = {
-    "cost": "cost", "speed_m_s": "speed (m/s)", "converged": "converged", "objective": "objective",
+    "cost": "cost", "speed_m_s": "speed (m/s)", "converged": "converged", "plausible": "plausible", "objective": "objective",
     **MEASURES, "iterations": "iterations", "guess_task": "initial guess",
 }
 
@@ -47,12 +47,13 @@ def speed_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> li
             meta = json.loads((task_folder(folder, task.id) / META_FILE).read_text())
         except (OSError, json.JSONDecodeError):
             meta = {"status": "missing (not run)", "converged": False}
-        m = _metrics(model, folder, task.id, meta)
+        m, verdict = _measures(model, folder, task.id, meta)
         duration = m.get("half_cycle_duration_s")
         rows.append({
             "cost": task.cost,
             "speed_m_s": task.speed,
             "converged": bool(meta.get("converged", False)),
+            **verdict_columns(verdict),
             "objective": meta.get("objective"),
             "half_cycle_duration_s": duration,
             # a step is half a stride: the half cycle from right to left heel strike
@@ -70,13 +71,13 @@ def speed_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> li
 
 
 def speed_figure(rows: list[dict]) -> Figure:
-    """Each measure against speed, a line per cost; open markers: not converged."""
+    """Each measure against speed, a line per cost; open markers: not converged or implausible."""
     fig = Figure(figsize=(12, 6), layout="constrained")
     axes = fig.subplots(2, 4).ravel()
     for cost in dict.fromkeys(r["cost"] for r in rows):
         mine = [r for r in rows if r["cost"] == cost]
         speed = np.array([r["speed_m_s"] for r in mine])
-        ok = np.array([r["converged"] for r in mine])
+        ok = np.array([_usable(r) for r in mine])
         for ax, key in zip(axes, MEASURES):
             y = np.array([np.nan if r[key] is None else r[key] for r in mine], dtype=float)
             line = ax.plot(speed, np.where(ok, y, np.nan), marker="o", label=cost)[0]
@@ -87,7 +88,7 @@ def speed_figure(rows: list[dict]) -> Figure:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].axis("off")
-    axes[-1].text(0, 0.5, "filled: converged\nopen: not converged\n(never joined by lines)", fontsize=9, va="center")
+    axes[-1].text(0, 0.5, "filled: converged, plausible\nopen: not converged\nor implausible\n(never joined by lines)", fontsize=9, va="center")
     fig.suptitle("Speed dependence of the predicted gait")
     return fig
 
@@ -96,8 +97,8 @@ def _verdicts(rows: list[dict]) -> list[str]:
     lines = []
     for cost in dict.fromkeys(r["cost"] for r in rows):
         mine = [r for r in rows if r["cost"] == cost]
-        ok = [r for r in mine if r["converged"] and r["half_cycle_duration_s"] is not None]
-        text = f"{cost}: {len(ok)} of {len(mine)} speeds converged"
+        ok = [r for r in mine if _usable(r) and r["half_cycle_duration_s"] is not None]
+        text = f"{cost}: {len(ok)} of {len(mine)} speeds converged to a plausible gait"
         if len(ok) >= 2:
             lo, hi = ok[0], ok[-1]
             text += (
@@ -111,8 +112,15 @@ def _verdicts(rows: list[dict]) -> list[str]:
         missing = [f"{r['speed_m_s']:g}" for r in mine if not r["converged"]]
         if missing:
             text += f"; not converged (never used as a result): {', '.join(missing)} m/s"
+        implausible = [f"{r['speed_m_s']:g} m/s ({r['findings']})" for r in mine if r["converged"] and r["plausible"] is not True]
+        if implausible:
+            text += f"; converged but implausible (never used as a result): {', '.join(implausible)}"
         lines.append(text + ".")
     return lines
+
+
+def _usable(row: dict) -> bool:
+    return bool(row["converged"]) and row["plausible"] is True
 
 
 def build_sweep_report(folder: str | Path, config: StudyConfig, wall_time_s: float | None = None, command: str | None = None) -> Path:

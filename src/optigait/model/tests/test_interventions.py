@@ -38,7 +38,8 @@ def moments(model: Model, x, output: str) -> np.ndarray:
 
 
 def test_the_packaged_model_has_no_interventions_and_keeps_its_digest():
-    assert BASE.digest() == "7d082dd01f98694f"
+    # 7d082dd01f98694f until v0.10.0, which added contact.tension and the metabolic numbers
+    assert BASE.digest() == "86261b8dc6a8dd71"
     assert not {"devices", "paralysed", "removed", "sided_segments", "sided_joints"} & set(BASE.to_dict())
     assert Model().excitable.tolist() == [1.0] * 16
 

@@ -30,6 +30,10 @@ def test_small_study_produces_summary_figures_and_report(small):
     table = rows(out)
     assert [t["task"] for t in table] == ["tracking", "J2-from-tracking", "J4-from-tracking", "J4-from-J2"]
     assert all(t["converged"] == "True" for t in table)
+    # every solve carries its verdict, in summary.csv and in its own solution.json
+    assert all(t["plausible"] in ("True", "False") for t in table)
+    for t in table:
+        assert "plausible" in json.loads((out / "solves" / t["task"] / "solution.json").read_text())["plausibility"]
     j4 = [t for t in table if t["cost"] == "J4"]
     assert sum(t["kept"] == "True" for t in j4) == 1 and sum(t["local_minimum"] == "True" for t in j4) == 1
     kept = next(t for t in j4 if t["kept"] == "True")
