@@ -3,9 +3,6 @@ PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-stamp
-# one BLAS thread in MUMPS: faster here, and results do not depend on the thread count
-export OMP_NUM_THREADS ?= 1
-export OPENBLAS_NUM_THREADS ?= 1
 
 .PHONY: run test bench clean
 
@@ -18,6 +15,7 @@ run: $(STAMP)
 	$(VENV)/bin/optigait predict --cost J4 --speed 1.1 --out out/J4
 
 test: $(STAMP)
+	@test -x /usr/bin/chromium || echo "make test: /usr/bin/chromium missing: the 2 browser tests of the study report are skipped (as root: apt-get install chromium; .ci/run does)"
 	$(PY) -m pytest -q -n auto --dist loadgroup --no-loadscope-reorder
 
 bench: $(STAMP)

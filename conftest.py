@@ -1,12 +1,8 @@
-"""Test-session set-up. MUMPS's BLAS runs single-threaded, as the command line runs it:
-with two threads the floating-point sums inside the factorisation change, IPOPT takes another
-path, and on this non-convex problem can end in another local optimum. This must happen
-before CasADi loads its IPOPT plugin, hence here."""
+"""Test-session set-up. (MUMPS's single BLAS thread is set by ``import optigait`` itself,
+as for every front end.)"""
 
 import os
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
 # Compiling the interval derivatives (optigait/compiled.py) pays once per model, cost family and
 # mesh (~8 s) and saves ~1-3 s per solve of it; the suite builds dozens of NLPs a solve or two

@@ -9,10 +9,8 @@ a real solve, so the time printed is the set-up alone. Prints figures; asserts n
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from optigait.model import Model  # noqa: E402
 from optigait.pipeline import Settings, build_gait, cached_tracking, guess_from_solution  # noqa: E402

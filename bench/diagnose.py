@@ -9,10 +9,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import time
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
@@ -69,7 +67,7 @@ def impact() -> None:
               f"stance knee flexion {g.peak_stance_knee_flexion_deg:.1f} deg", flush=True)
 
     run("euler, 50", base, Settings(), tracking)
-    run("euler, 100", base, Settings(nodes=100), tracking)
+    run("euler, 100", base, Settings(intervals=100), tracking)
     run("midpoint, 50", base, Settings(scheme="midpoint"), tracking)
     p = load_parameters()
     variants = {

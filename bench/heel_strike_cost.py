@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import argparse
 import csv
-import os
 from pathlib import Path
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from optigait.analysis.metrics import gait_metrics  # noqa: E402
 from optigait.pipeline import guess_from_solution, solve_gait  # noqa: E402

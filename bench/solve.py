@@ -7,11 +7,9 @@ solve time grows with the number of nodes. Prints figures; asserts nothing.
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import time
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")  # MUMPS's BLAS threads only cost time on 2 cores
 
 from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.model import Model  # noqa: E402
@@ -43,7 +41,7 @@ def main() -> None:
     extra = {k: _value(v) for k, v in extra.items()}
 
     model = Model()
-    settings = Settings(nodes=50, scheme=args.scheme)
+    settings = Settings(intervals=50, scheme=args.scheme)
     t0 = time.perf_counter()
     tracking = track(model, settings, progress=None)
     print(f"tracking: {tracking.meta['status']}, {tracking.meta['iterations']} it, "
@@ -72,7 +70,7 @@ def _nodes_scan(model, meshes: list[int], costs: list[str], scheme: str, trackin
     per_cost = {cost: {} for cost in costs}
     for n in meshes:
         for cost in costs:
-            m = _solve(model, cost, Settings(nodes=n, scheme=scheme), tracking, extra).meta
+            m = _solve(model, cost, Settings(intervals=n, scheme=scheme), tracking, extra).meta
             coarse = m.get("coarse_solve") or {}
             total = m["solve_time_s"] + (coarse.get("solve_time_s") or 0.0)
             per_cost[cost][n] = total

@@ -13,7 +13,6 @@ import shutil
 import statistics
 import time
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from optigait.cache import use_empty_cache  # noqa: E402
 from optigait.study.config import StudyConfig  # noqa: E402

@@ -10,9 +10,7 @@ so the choice is "the largest weight that keeps every tracked signal within 1 SD
 from __future__ import annotations
 
 import argparse
-import os
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
@@ -33,7 +31,7 @@ def main() -> None:
           f"{'peak a':>6s} {'mean a':>6s} {'knee':>5s} {'impact':>6s} {'foot@IC':>7s} {'TA@IC':>5s}")
     chosen = None
     for w in (float(v) for v in args.weights.split(",")):
-        sol = track(model, Settings(nodes=args.nodes, tracking_effort_weight=w), progress=None)
+        sol = track(model, Settings(intervals=args.nodes, tracking_effort_weight=w), progress=None)
         fit = tracking_summary(model, sol)
         g = gait_metrics(model, sol)
         acts = sol.states[:, a]

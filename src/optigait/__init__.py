@@ -1,3 +1,34 @@
-"""optigait: predict human gait from an optimality principle (Ackermann & van den Bogert 2010)."""
+"""optigait: predict human gait from an optimality principle (Ackermann & van den Bogert 2010).
+
+    import optigait
+    solution = optigait.predict("J2", speed=1.1, intervals=20)
+    solution.save("out/J2")
+
+The front door is ``optigait.api`` (predict, track, study, sweep, load, check), imported on
+first use so that ``import optigait`` and the command line's input checks stay fast.
+"""
+
+import os
 
 __version__ = "0.10.0"
+
+# One BLAS thread inside MUMPS, set here because this runs before CasADi loads its BLAS in any
+# front end (command line, library, Dask worker): on small machines it is faster, and the thread
+# count changes the factorisation's rounding, with it IPOPT's path and on this non-convex problem
+# possibly the optimum. A value the user set is kept.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+_API = ("InputError", "SealedSolutionError", "Solution", "StudyResult", "check", "load", "predict", "study", "sweep", "track")
+
+
+def __getattr__(name: str):
+    if name in _API:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'optigait' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_API])

@@ -19,44 +19,33 @@ class UsageError(Exception):
     """Bad user input; the message is shown as one line."""
 
 
-def _variant(args: argparse.Namespace):
-    from .model import ParameterError
-    from .model.variants import command_line_variant
+def _api_call(func, *args, given: dict | None = None, **kwargs):
+    """A call of the public API, its InputError worded in the command line's spelling (a
+    setting as it was typed, ``--nodes`` or ``--intervals``: ``given``)."""
+    from .errors import InputError
 
     try:
-        return command_line_variant(args.variant, args.set)
-    except ParameterError as exc:
-        raise UsageError(str(exc)) from None
+        return func(*args, **kwargs)
+    except InputError as exc:
+        typed = (given or {}).get(exc.field)
+        raise UsageError(f"{typed}: {exc.problem}" if typed else exc.worded("cli")) from None
+
+
+def _model_inputs(args: argparse.Namespace) -> dict:
+    return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set}
 
 
 def _load_model(args: argparse.Namespace):
-    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied;
-    one-sided changes are fine (a solve of such a model covers the full cycle, ``_cycle``)."""
-    from .model import Model, ParameterError, load_parameters
+    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied."""
+    from .api import model_of
 
-    variant = _variant(args)
-    try:
-        base = load_parameters(args.params)
-    except ParameterError as exc:
-        raise UsageError(f"--params: {exc}") from None
-    try:
-        params = variant.apply(base)
-    except ParameterError as exc:
-        raise UsageError(str(exc)) from None
-    return Model(params)
+    return _api_call(model_of, **_model_inputs(args))[0]
 
 
-def _cycle(args: argparse.Namespace, model, settings) -> str:
-    """The cycle a solve covers (--cycle, auto: full when the legs differ); --cycle half for a
-    model whose legs differ is refused, naming the one-sided --set entries."""
-    from .model.variants import one_sided_entries
-    from .problem.gait import choose_cycle
-    from .settings import SettingsError
+def _variant(args: argparse.Namespace):
+    from .api import model_of
 
-    try:
-        return choose_cycle(model.params, settings.cycle, one_sided_entries(_variant(args)))
-    except SettingsError as exc:
-        raise UsageError(exc.worded("cli")) from None
+    return _api_call(model_of, **_model_inputs(args))[1]
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -103,39 +92,9 @@ def cmd_params(args: argparse.Namespace) -> int:
 
 def _settings(args: argparse.Namespace):
     """The solve settings of the command line; an error names the option as it was typed."""
-    from .settings import Settings, SettingsError
+    from .api import settings_of
 
-    try:
-        return Settings(**{f.name: getattr(args, f.name) for f in FIELDS if f.flag})
-    except SettingsError as exc:
-        raise UsageError(exc.worded("cli", args.given.get(exc.field.name))) from None
-
-
-def _costs(args: argparse.Namespace):
-    from .problem.costs import METABOLIC, CostError, Metabolic, custom_cost, named_cost
-
-    if args.cost == METABOLIC:
-        if args.p is not None or args.weighting is not None:
-            raise UsageError(f"--{'p' if args.p is not None else 'weighting'}: only for Eq. 9 costs (J1..J8), not --cost {METABOLIC}")
-        return [Metabolic()]
-    try:
-        family = named_cost(args.cost)  # an unknown --cost is an error even when --p replaces its exponent
-        if args.p is not None or args.weighting is not None:
-            p = args.p if args.p is not None else family.exponent
-            return [custom_cost(p, args.weighting or family.weighting)]
-        return [family]
-    except CostError as exc:
-        msg = str(exc)
-        raise UsageError(msg if msg.startswith("--") else f"--{msg}") from None
-
-
-def _load_result(folder: str, model, option: str = "DIR", same_parameters: bool = True):
-    from .results import SolutionError, load_solution
-
-    try:
-        return load_solution(folder, model, same_parameters=same_parameters)
-    except SolutionError as exc:
-        raise UsageError(f"{option}: {exc}") from None
+    return _api_call(settings_of, given=args.given, **{f.name: getattr(args, f.name) for f in FIELDS if f.flag and hasattr(args, f.name)})
 
 
 def _out_folder(path: str | Path, option: str = "--out") -> Path:
@@ -166,32 +125,29 @@ def _creatable(parent: Path, target: Path, option: str) -> None:
         raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
-def _finish(model, sol, out: Path, args: argparse.Namespace, extra_files: dict | None = None) -> int:
-    """Metrics, figures (and ``extra_files``: name -> writer of that path) into the result folder, atomically."""
-    from .analysis.metrics import metrics_or_error
-    from .plots.gait import save_solution_figures
-    from .results.solution import META_FILE
-
-    sol.meta["metrics"] = metrics_or_error(model, sol)
-    sol.meta["variant"] = _variant(args).to_dict()
-    figures = {}
-    if not args.no_figures:
-        figures = {"figures": lambda p: (p.mkdir(), save_solution_figures(model, sol, p))}
-    sol.save(out, extra_files={**figures, **(extra_files or {})})
+def _finish(sol, out: Path, args: argparse.Namespace) -> int:
+    """Save the solution (the API writes the folder), print what it is and where, and return
+    the exit status of its verdict."""
+    stream = sys.stderr if args.json else sys.stdout
+    sol.save(out, figures=not args.no_figures)
     m = sol.meta
     state = "converged" if m["converged"] else "NOT CONVERGED"
-    summary = (
+    print(
         f"{m['kind']} {state}: {m['status']}; objective {m['objective']:.6g}; {m['iterations']} iterations; "
         f"solve {m['solve_time_s']:.1f} s (+ build {m['build_time_s']:.1f} s){_coarse_words(m)}; {_cycle_words(m)} "
-        f"at {m['speed_m_s']} m/s"
+        f"at {m['speed_m_s']} m/s", file=stream,
     )
-    print(summary, file=sys.stderr if args.json else sys.stdout)
-    where = f"results in {out}/ (trajectory.csv, solution.json" + (", figures/)" if figures else ")")
-    print(where, file=sys.stderr if args.json else sys.stdout)
+    listed = ", figures/" if not args.no_figures else ""
+    listed += ", comparison.csv" + ("/.png/.pdf" if not args.no_figures else "") if sol.baseline is not None else ""
+    print(f"results in {out}/ (trajectory.csv, solution.json{listed})", file=stream)
+    if sol.baseline is not None:
+        print("\n".join([f"compared with the baseline {args.baseline} (comparison.csv):", *sol.comparison_lines()]), file=stream)
     if args.json:
+        from .results.solution import META_FILE
+
         sys.stdout.write((out / META_FILE).read_text())
     line, code = verdict_line(sol)
-    print(line, file=sys.stderr if args.json else sys.stdout)
+    print(line, file=stream)
     return code
 
 
@@ -231,7 +187,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 def _coarse_words(meta: dict) -> str:
     """The coarse tracking pass a solution started from, if any (pipeline.track)."""
     c = meta.get("coarse_tracking")
-    return "" if not c else f", after {c['iterations']} iterations and {c['solve_time_s']:.1f} s on {c['nodes']} intervals"
+    return "" if not c else f", after {c['iterations']} iterations and {c['solve_time_s']:.1f} s on {c.get('intervals', c.get('nodes'))} intervals"
 
 
 def _cycle_words(meta: dict) -> str:
@@ -240,136 +196,51 @@ def _cycle_words(meta: dict) -> str:
     return f"half cycle {meta['half_cycle_duration_s']:.3f} s"
 
 
+def _solve_inputs(args: argparse.Namespace) -> dict:
+    """The API's keyword arguments of a solve command."""
+    return {
+        **_model_inputs(args), **{f.name: getattr(args, f.name) for f in FIELDS if f.flag},
+        "progress": None if args.quiet else sys.stderr,
+    }
+
+
 def cmd_track(args: argparse.Namespace) -> int:
     """Track Winter's normative data, or the user's own with --data; the result of tracking
     Winter's data is the default guess for predictions."""
-    from .pipeline import track
+    from . import api
 
     out = _out_folder(args.out)
-    model = _load_model(args)
-    settings = _settings(args)
-    _cycle(args, model, settings)
-    speed = args.speed if "speed" in args.given else None
-    data = _gait_data(args, model, speed) if args.data else None
-    if args.data is None and (args.map or args.cycle_duration is not None):
-        raise UsageError("--map/--cycle-duration: only with --data FILE")
-    sol = track(model, settings, speed=speed, progress=None if args.quiet else sys.stderr, data=data)
-    return _finish(model, sol, out, args)
-
-
-def _gait_data(args: argparse.Namespace, model, speed: float | None):
-    """The user's data, checked completely before any solve starts."""
-    from .problem.data_files import read_gait_data
-    from .problem.gait_data import GaitDataError
-
-    try:
-        return read_gait_data(args.data, model.params.body_weight, args.map, args.cycle_duration, speed)
-    except GaitDataError as exc:
-        raise UsageError(f"--data: {exc}") from None
+    inputs = _solve_inputs(args)
+    if "speed" not in args.given:
+        inputs["speed"] = None  # Winter's (or the data's) speed and cycle time
+    sol = _api_call(api.track, data=args.data, map=args.map, cycle_duration=args.cycle_duration, given=args.given, **inputs)
+    return _finish(sol, out, args)
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
-    """Predict gait from an optimality principle alone."""
+    """Predict gait from an optimality principle."""
+    from . import api
     from .cache import CACHE_ENV, cache_dir
-    from .pipeline import cached_tracking, guess_from_solution, guess_note, solve_gait
-
-    from .problem.costs import CostError
-    from .problem.gait import check_max_grf
 
     out = _out_folder(args.out)
     if not args.guess:
         _out_folder(cache_dir(), f"{CACHE_ENV} (the cache of tracking solutions and compiled code)")
-    model = _load_model(args)
-    settings = _settings(args)
-    cycle = _cycle(args, model, settings)
-    costs = _costs(args)
-    try:
-        check_max_grf(args.max_grf)
-    except CostError as exc:
-        raise UsageError(f"--{exc}") from None
-    progress = None if args.quiet else sys.stderr
-    baseline = _baseline(args, model, costs[0].name)
-    if args.guess or baseline is not None:
-        # the baseline's optimum is the closest start for a changed model: the prediction then
-        # says how that gait adapts, not which other optimum the tracking guess leads to
-        guess_sol = baseline if not args.guess else _load_result(args.guess, model, "--guess", same_parameters=False)
-        description = _guess_words(args.guess or args.baseline, guess_sol, model, "result folder" if args.guess else "baseline")
-    else:
-        guess_sol, folder = cached_tracking(model, settings, progress=progress)
-        description = f"tracking solution (cache {folder})"
-    description += guess_note(guess_sol, cycle)
-    guess = guess_from_solution(guess_sol, settings, model)
-    sol = solve_gait(
-        model, costs, settings, guess, progress=progress, label=f"{costs[0].name} ", guess_description=description,
-        max_vertical_grf_bw=args.max_grf,
+    sol = _api_call(
+        api.predict, args.cost, p=args.p, weighting=args.weighting, guess=args.guess, baseline=args.baseline, max_grf=args.max_grf,
+        given=args.given, **_solve_inputs(args),
     )
-    if baseline is None:
-        if _variant(args).overrides:
-            print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)",
-                  file=sys.stderr)
-        return _finish(model, sol, out, args)
-    files, lines = _comparison(model, sol, baseline, args)
-    code = _finish(model, sol, out, args, files)
-    print("\n".join(lines), file=sys.stderr if args.json else sys.stdout)
-    return code
+    if sol.baseline is None and sol.meta.get("variant", {}).get("set"):
+        print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)", file=sys.stderr)
+    return _finish(sol, out, args)
 
 
-def _guess_words(folder: str, guess_sol, model, what: str) -> str:
-    """How solution.json describes a guess folder; a solution of another variant is only a
-    starting point: allowed, and recorded."""
-    description = f"{what} {folder}"
-    digest = guess_sol.meta.get("model", {}).get("digest")
-    if digest != model.params.digest():
-        description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {digest})"
-    return description
-
-
-def _baseline(args: argparse.Namespace, model, cost: str):
-    """The --baseline solution, checked before any work: a solution of the same cost (of
-    any model with the same states: it is what the prediction is compared with)."""
-    if not args.baseline:
-        return None
-    sol = _load_result(args.baseline, model, "--baseline", same_parameters=False)
-    costs = sol.meta.get("problem", {}).get("costs") or [{}]
-    if costs[0].get("name") not in (None, cost):
-        raise UsageError(f"--baseline: '{args.baseline}' was solved with cost {costs[0].get('name')}, this prediction uses {cost}")
-    _plausible_baseline(args.baseline, sol)
-    return sol
-
-
-def _plausible_baseline(folder: str, sol) -> None:
-    """A baseline is what a prediction is measured against: it must be a gait (verdict
-    recomputed with the baseline folder's own model, so folders of earlier versions work too)."""
-    from .analysis.plausibility import first_finding, folder_verdict
-    from .results import SolutionError
+def _load_result(folder: str, model, option: str = "DIR", same_parameters: bool = True):
+    from .results import SolutionError, load_solution
 
     try:
-        _, verdict = folder_verdict(folder)
+        return load_solution(folder, model, same_parameters=same_parameters)
     except SolutionError as exc:
-        raise UsageError(f"--baseline: '{folder}': cannot check its plausibility: {exc}") from None
-    if not verdict["plausible"]:
-        raise UsageError(f"--baseline: '{folder}' is implausible: {first_finding(verdict)}")
-    if not sol.converged:
-        raise UsageError(f"--baseline: '{folder}' did not converge ({sol.meta.get('status')})")
-
-
-def _comparison(model, sol, baseline, args: argparse.Namespace) -> tuple[dict, list[str]]:
-    """comparison.csv (and .png/.pdf unless --no-figures) for the result folder, and the
-    lines to print: the variant's gait measures against the baseline's."""
-    from .analysis.compare import comparison_rows, main_lines, measures_of, solution_model, write_comparison_csv
-    from .plots.compare import comparison_figure
-
-    base_model = solution_model(baseline)
-    rows = comparison_rows(measures_of(baseline, base_model), measures_of(sol, model))
-    variant = _variant(args)
-    label = variant.name if variant.overrides else "prediction"
-    files = {"comparison.csv": lambda p: write_comparison_csv(p, rows)}
-    if not args.no_figures:
-        fig = comparison_figure([("baseline", base_model or model, baseline), (label, model, sol)])
-        files.update({f"comparison.{ext}": lambda p: fig.savefig(p, dpi=90) for ext in ("png", "pdf")})
-    head = f"compared with the baseline {args.baseline} (comparison.csv):"
-    note = [] if base_model is not None else ["note: the baseline's model could not be rebuilt; its measures are those saved in its solution.json"]
-    return files, [head, *note, *main_lines(rows, ("baseline", label))]
+        raise UsageError(f"{option}: {exc}") from None
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -441,7 +312,8 @@ def cmd_study(args: argparse.Namespace) -> int:
     """The paper's study: tracking, J2 from it, every other cost from both guesses."""
     import json
 
-    from .study.config import StudyConfigError, config_from_dict, load_config
+    from .api import study_report
+    from .study.config import config_from_dict
     from .study.runner import STUDY_FILE
 
     if args.report_only:
@@ -450,89 +322,34 @@ def cmd_study(args: argparse.Namespace) -> int:
         if not marker.is_file():
             raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
         config = config_from_dict(json.loads(marker.read_text())["config"])
-        print(f"wrote {_study_report(folder, config, command=_command_line(args))}")
+        print(f"wrote {study_report(folder, config, command=_command_line(args))}")
         return 0
+    from . import api
+
     folder = _out_folder(args.out)
-    try:
-        config = load_config(args.config)
-    except StudyConfigError as exc:
-        raise UsageError(f"--config: {exc}") from None
-    return _run_study(folder, config, args)
-
-
-def _run_study(folder: Path, config, args: argparse.Namespace) -> int:
-    """Run (or resume) a checked study configuration on Dask, then write its report."""
-    from .study.runner import StudyError, run_study
-
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers: must be >= 1, got {args.workers}")
-    t0 = time.perf_counter()
-    try:
-        run_study(config, folder, scheduler=args.scheduler, workers=args.workers)
-    except StudyError as exc:
-        raise UsageError(str(exc)) from None
-    wall = time.perf_counter() - t0
-    report = _study_report(folder, config, wall, command=_command_line(args))
-    missing = _unsolved(folder, config)
-    summary = folder / ("speeds.csv" if config.speeds else "variants.csv" if config.variants else "summary.csv")
-    print(f"{'sweep' if config.speeds else 'study'} finished in {wall:.0f} s; summary {summary}; report {report}")
-    if missing:
-        print(f"no converged solution for: {', '.join(missing)}", file=sys.stderr)
-        return 1
-    return 0
-
-
-def _unsolved(folder: Path, config) -> list[str]:
-    """What has no converged solution: costs (of each variant), or a sweep's cost and speed."""
-    from .study.summary import kept, read_rows
-    from .study.sweep import speed_rows
-    from .study.tasks import variant_folder
-
-    if config.speeds:
-        return [f"{r['cost']} at {r['speed_m_s']:g} m/s" for r in speed_rows(folder, config) if not r["converged"]]
-    missing = []
-    for name in config.variant_names:
-        rows = read_rows(variant_folder(folder, config, name), config, name)
-        missing += [f"{name}/{c}" if config.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
-    return missing
+    result = _api_call(api.study, args.config, out=folder, workers=args.workers, scheduler=args.scheduler, command=_command_line(args))
+    return _study_done(result, "study")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Predict gait over a range of speeds: a study of one chain of solves per cost."""
-    from .model import Model, ParameterError, load_parameters
-    from .study.config import StudyConfig, StudyConfigError
-    from .study.speeds import SpeedsError, parse_speeds
+    from . import api
 
-    try:
-        speeds = parse_speeds(args.speeds)
-    except SpeedsError as exc:
-        raise UsageError(f"--speeds: {exc}") from None
     folder = _out_folder(args.out)
-    settings = _settings(args)
-    variant = _variant(args)
-    try:
-        model = Model(variant.apply(load_parameters()))  # a sweep solves the packaged model (its workers rebuild it)
-    except ParameterError as exc:
-        raise UsageError(str(exc)) from None
-    _cycle(args, model, settings)  # --cycle half with one leg changed: refused here
-    costs = tuple(c.strip() for c in args.cost.split(","))
-    try:
-        config = StudyConfig(solve=settings, costs=costs, speeds=speeds, base=variant)
-    except StudyConfigError as exc:  # the costs are all that is left to check; the study file calls them costs
-        raise UsageError(f"--cost: {str(exc).removeprefix('costs: ')}") from None
-    return _run_study(folder, config, args)
+    settings = {f.name: getattr(args, f.name) for f in FIELDS if f.flag and f.name != "speed"}
+    result = _api_call(
+        api.sweep, args.speeds, cost=args.cost, out=folder, variant=args.variant, set=args.set, workers=args.workers,
+        scheduler=args.scheduler, command=_command_line(args), given=args.given, **settings,
+    )
+    return _study_done(result, "sweep")
 
 
-def _study_report(folder: Path, config, wall: float | None = None, command: str | None = None) -> Path:
-    from .study.report import build_report
-    from .study.sensitivity import build_variant_report
-    from .study.sweep import build_sweep_report
-
-    if config.speeds:
-        return build_sweep_report(folder, config, wall_time_s=wall, command=command)
-    if config.variants:
-        return build_variant_report(folder, config, wall_time_s=wall, command=command)
-    return build_report(folder, config, wall_time_s=wall, command=command)
+def _study_done(result, what: str) -> int:
+    print(f"{what} finished in {result.wall_time_s:.0f} s; summary {result.summary}; report {result.report}")
+    if result.unsolved:
+        print(f"no converged and plausible solution for: {', '.join(result.unsolved)}", file=sys.stderr)
+        return 1
+    return 0
 
 
 def _command_line(args: argparse.Namespace) -> str:
@@ -674,10 +491,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    # before CasADi loads IPOPT: one BLAS thread inside MUMPS is faster on small machines and
-    # makes results reproducible (the thread count changes rounding, and with it the IPOPT path)
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)

@@ -25,7 +25,7 @@ from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
-from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, solve
+from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
 
@@ -57,7 +57,7 @@ def guess_from_solution(sol: Solution, settings: Settings, model: Model | None =
     span = source.half_cycles
     bounds = (span * settings.duration_bounds[0], span * settings.duration_bounds[1])
     traj = Trajectory(x=source.states, u=source.controls[1:], duration=source.duration)
-    return resample(at_speed(traj, source.state_names, source.advance, settings.speed, bounds), span * settings.nodes)
+    return resample(at_speed(traj, source.state_names, source.advance, settings.speed, bounds), span * settings.intervals)
 
 
 def guess_note(sol: Solution, cycle: str) -> str:
@@ -114,7 +114,7 @@ def build_gait(
         )
         check_interrupt()
         # the settings' intervals are per half cycle: a full cycle gets twice as many, the same step
-        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.nodes * problem.half_cycles)
+        transcription = SCHEMES[settings.scheme](problem.ocp(), settings.intervals * problem.half_cycles)
     return GaitNLP(model, problem, settings, transcription)
 
 
@@ -137,7 +137,7 @@ def solve_gait(
     continued to the finer mesh, the same local optimum on every finer mesh, which is what a
     mesh-convergence study compares; a direct solve lands in whichever optimum its path leads to."""
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
-    if solve_options.get("kind", "predict") == "predict" and settings.nodes > settings.refine_from:
+    if solve_options.get("kind", "predict") == "predict" and settings.intervals > settings.refine_from:
         return refine(model, costs, settings, guess, **problem, **solve_options)
     return _solve_on_mesh(model, costs, settings, guess, problem, solve_options)
 
@@ -160,19 +160,19 @@ def refine(
     problem = {"duration_bounds": duration_bounds, "max_vertical_grf_bw": max_vertical_grf_bw}
     span, coarse_intervals = half_cycles(solve_cycle(model, settings)), settings.refine_from
     with deferred_interrupt():
-        coarse_nlp = build_gait(model, costs, dataclasses.replace(settings, nodes=coarse_intervals), **problem)
+        coarse_nlp = build_gait(model, costs, dataclasses.replace(settings, intervals=coarse_intervals), **problem)
         result = coarse_nlp.result(resample(guess, span * coarse_intervals), progress=progress, label=f"{label}coarse ", kind=kind, ipopt=ipopt)
         coarse = to_solution(model, coarse_nlp.problem, coarse_nlp.settings, result, guess_description, kind)
         check_interrupt()
         nlp = build_gait(model, costs, settings, **problem)
         if coarse.converged:
-            start = resample(result.trajectory, span * settings.nodes)
+            start = resample(result.trajectory, span * settings.intervals)
             sol = warm_or_cold(nlp, start, coarse, multipliers=nlp.transcription.resample_multipliers(coarse_nlp.transcription, *result.multipliers),
                                progress=progress, label=label, kind=kind, ipopt=ipopt,
                                guess_description=f"{guess_description}, solved first on {coarse_intervals} intervals")
         else:
             sol = nlp.solve(guess, progress=progress, label=label, kind=kind, ipopt=ipopt, guess_description=guess_description)
-    sol.meta["coarse_solve"] = {k: coarse.meta.get(k) for k in ("nodes", "status", "converged", "iterations", "objective", "solve_time_s", "build_time_s")}
+    sol.meta["coarse_solve"] = {k: coarse.meta.get(k) for k in ("intervals", "status", "converged", "iterations", "objective", "solve_time_s", "build_time_s")}
     return sol
 
 
@@ -224,7 +224,7 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
         "speed_m_s": settings.speed,
         "cycle": problem.cycle,
         "half_cycle_duration_s": traj.duration / problem.half_cycles,  # a full cycle: half its duration
-        "nodes": settings.nodes,  # per half cycle: a full cycle has 2 * nodes intervals
+        "intervals": settings.intervals,  # per half cycle: a full cycle has twice as many
         "scheme": settings.scheme,
         "problem": problem.describe(),
         "guess": guess_description,
@@ -236,6 +236,16 @@ def to_solution(model: Model, problem: GaitProblem, settings: Settings, result: 
     }
     sol = Solution(time, traj.x, controls, grf, model.state_names, model.control_names, meta)
     sol.meta["plausibility"] = plausibility(model, sol)
+    return sol
+
+
+def describe(model: Model, sol: Solution, variant) -> Solution:
+    """What every saved solution records beside the solver's numbers and its verdict: its gait
+    metrics and the variant (``model.variants.Variant``) it was solved for."""
+    from .analysis.metrics import metrics_or_error
+
+    sol.meta["metrics"] = metrics_or_error(model, sol)
+    sol.meta["variant"] = variant.to_dict()
     return sol
 
 
@@ -267,8 +277,8 @@ def track(
     w = data if data is not None else winter_data()
     s = tracking_settings(settings, speed, w)
     cost = tracking_cost(w, s.tracking_effort_weight)
-    if s.nodes > COARSE_TRACKING_INTERVALS:
-        coarse_settings = dataclasses.replace(s, nodes=COARSE_TRACKING_INTERVALS, tolerance=max(s.tolerance, COARSE_TRACKING_TOLERANCE))
+    if s.intervals > COARSE_TRACKING_INTERVALS:
+        coarse_settings = dataclasses.replace(s, intervals=COARSE_TRACKING_INTERVALS, tolerance=max(s.tolerance, COARSE_TRACKING_TOLERANCE))
         coarse = _track_from_data(model, coarse_settings, w, cost, progress, "track coarse ")
         if coarse.converged:
             with deferred_interrupt():
@@ -277,7 +287,7 @@ def track(
                 check_interrupt()
                 sol = warm_or_cold(nlp, guess, coarse, progress=progress, label="track ", kind="track",
                                    guess_description=f"{coarse.meta['guess']}, solved first on {COARSE_TRACKING_INTERVALS} intervals")
-            sol.meta["coarse_tracking"] = {k: coarse.meta[k] for k in ("iterations", "objective", "solve_time_s", "build_time_s", "nodes")}
+            sol.meta["coarse_tracking"] = {k: coarse.meta[k] for k in ("iterations", "objective", "solve_time_s", "build_time_s", "intervals")}
             return sol
     return _track_from_data(model, s, w, cost, progress, "track ")
 
@@ -288,7 +298,8 @@ def _track_from_data(model: Model, s: Settings, w: GaitData, cost, progress, lab
     cycle = solve_cycle(model, s)
     span = half_cycles(cycle)  # the data cover the whole cycle; a half cycle takes 0-50 %
     with deferred_interrupt():  # building the guess and the NLP runs in CasADi for seconds
-        guess = data_guess(model, span * s.nodes, s.speed, span * duration, w, cycle=cycle)
+        hold_point("tracking guess")
+        guess = data_guess(model, span * s.intervals, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()
         return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track")
 
@@ -297,7 +308,7 @@ def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = 
     """The tracking solution for this model, mesh and scheme, computed once and cached."""
     # the package version is part of the key: a solver change makes another tracking solution
     full = "-full" if solve_cycle(model, settings) == "full" else ""  # half-cycle keys as before full cycles existed
-    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.nodes}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}{full}"
+    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.intervals}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}{full}"
     try:
         sol = load_solution(folder, model)
         if sol.converged:

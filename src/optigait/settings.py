@@ -117,9 +117,9 @@ def _above(value, bound, strict: bool) -> bool:
 FIELDS: tuple[Field, ...] = (
     Field("speed", float, 1.1, "m/s", "average walking speed", flag="--speed", key="speed", low=0.0, high=MAX_SPEED, open_low=True),
     Field(
-        "nodes", int, PAPER_INTERVALS, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
+        "intervals", int, PAPER_INTERVALS, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
         "a prediction on more than --refine-from is solved on that many first",
-        flag="--intervals", key="nodes", flag_aliases=("--nodes",), key_aliases=("intervals",), low=5,
+        flag="--intervals", key="intervals", flag_aliases=("--nodes",), key_aliases=("nodes",), low=5,
     ),
     Field(
         "refine_from", int, PAPER_INTERVALS, "intervals", "a prediction on more intervals than this is solved on this many first and continued "
@@ -184,12 +184,6 @@ class _SettingsBase:
                 object.__setattr__(self, f.name, float(value))
             elif f.kind is tuple:
                 object.__setattr__(self, f.name, tuple(float(v) for v in value))
-
-    @property
-    def intervals(self) -> int:
-        """Collocation intervals over the half cycle (the field ``nodes``: N intervals, N + 1 nodes);
-        a full-cycle solve has twice as many, so that both meshes have the same time step."""
-        return self.nodes
 
     def ipopt(self) -> dict:
         return {"tol": self.tolerance, "max_iter": self.max_iterations}

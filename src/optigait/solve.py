@@ -6,6 +6,7 @@ callers must look at ``converged`` before using the trajectory as an answer.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -81,6 +82,7 @@ class _Progress(ca.Callback):
         self.live = stream is not None and _is_terminal(stream)
         self.plain_interval_s = plain_interval_s
         self.iteration = 0
+        self.held = False  # hold_point("ipopt") passed (a test hook)
         self.t0 = None
         self.last_written = None  # time of the last plain line
         self.unwritten = ""  # the newest plain line, if not written yet
@@ -112,7 +114,7 @@ class _Progress(ca.Callback):
         if _interrupt.is_set():
             return [1]  # non-zero: IPOPT stops with User_Requested_Stop
         if self.stream is None and self.rescale_below is None:
-            return [0]
+            return self._after_first([0])
         g = np.asarray(args[ca.nlpsol_out().index("g")]).ravel()
         f = float(args[ca.nlpsol_out().index("f")])
         viol = float(np.max(np.concatenate([[0.0], self.lbg - g, g - self.ubg]))) if g.size else 0.0
@@ -126,7 +128,16 @@ class _Progress(ca.Callback):
         if self.stream is not None:
             self._write(f, viol)
         self.iteration += 1
-        return [1 if self.rescale_requested else 0]
+        return self._after_first([1 if self.rescale_requested else 0])
+
+    def _after_first(self, ret: list[int]) -> list[int]:
+        """``ret``, after hold_point("ipopt") on the first iteration (a test hook)."""
+        if not self.held:
+            self.held = True
+            hold_point("ipopt")
+            if _interrupt.is_set():
+                return [1]
+        return ret
 
     def _write(self, f: float, viol: float) -> None:
         now = _now()
@@ -196,6 +207,21 @@ def deferred_interrupt():
 def check_interrupt() -> None:
     if _interrupt.is_set():
         raise KeyboardInterrupt
+
+
+# A test hook, never set in use: with OPTIGAIT_TEST_HOLD=<name>, the hold point of that name
+# says "hold: <name>" on standard error and waits until Ctrl-C is requested (at most
+# HOLD_TIMEOUT_S), so that a test signals inside a build or a solve whatever the machine's speed.
+HOLD_ENV = "OPTIGAIT_TEST_HOLD"
+HOLD_TIMEOUT_S = 300.0
+
+
+def hold_point(name: str) -> None:
+    if os.environ.get(HOLD_ENV) != name:
+        return
+    sys.stderr.write(f"hold: {name}\n")
+    sys.stderr.flush()
+    _interrupt.wait(HOLD_TIMEOUT_S)
 
 
 OBJECTIVE_RTOL = 1e-3  # an objective is converged when a re-scaled restart changes it less than this

@@ -143,15 +143,20 @@ def stick_figure(model: Model, solution: Solution, frames: int = 12, title: str 
     return fig if fig is not None else ax.figure
 
 
+def solution_figures(model: Model, sol: Solution, label: str = "") -> dict:
+    """The figures of a result folder, by file name."""
+    label = label or sol.meta.get("problem", {}).get("costs", [{}])[0].get("name", "solution")
+    return {
+        "angles_grf.png": angles_grf_figure(model, {label: sol}),
+        "activations.png": activation_figure(model, {label: sol}),
+        "stick_figure.png": stick_figure(model, sol),
+    }
+
+
 def save_solution_figures(model: Model, sol: Solution, folder: str | Path, label: str = "") -> list[Path]:
     folder = Path(folder)
-    label = label or sol.meta.get("problem", {}).get("costs", [{}])[0].get("name", "solution")
     out = []
-    for name, fig in (
-        ("angles_grf.png", angles_grf_figure(model, {label: sol})),
-        ("activations.png", activation_figure(model, {label: sol})),
-        ("stick_figure.png", stick_figure(model, sol)),
-    ):
+    for name, fig in solution_figures(model, sol, label).items():
         path = folder / name
         fig.savefig(path, dpi=90)
         out.append(path)

@@ -4,7 +4,7 @@ cycle on 2N + 1 nodes, ``cycle`` "full"), plus metadata.
 Files (a result folder):
   trajectory.csv  one row per node: time, states, controls, ground reaction forces
   solution.json   status, converged, objective, cost_terms, iterations, timings, speed,
-                  half_cycle_duration_s, nodes, scheme, model parameters and their digest,
+                  half_cycle_duration_s, intervals, scheme, model parameters and their digest,
                   package versions, and the problem description
 Both are plain text and readable by pandas (``pd.read_csv``, ``json.load``); nothing is
 pickled. A folder is written to a temporary sibling and renamed into place, so an interrupted
@@ -64,11 +64,6 @@ class Solution:
     def intervals(self) -> int:
         """N: the solution has N intervals, N + 1 nodes (rows)."""
         return self.states.shape[0] - 1
-
-    @property
-    def nodes(self) -> int:
-        """The same as ``intervals`` (the name solution.json's key keeps)."""
-        return self.intervals
 
     @property
     def cycle(self) -> str:
@@ -177,11 +172,12 @@ def _check_node_count(folder: Path, meta: dict, rows: int) -> None:
     cycle = meta.get("cycle", "half")
     if cycle not in CYCLES:
         raise SolutionError(f"result folder '{folder}': {META_FILE} cycle: must be {' or '.join(CYCLES)}, got {cycle!r}")
-    if "nodes" not in meta:
+    key = "intervals" if "intervals" in meta else "nodes"  # "nodes": its name before v0.10.0
+    if key not in meta:
         return
-    nodes = meta["nodes"]
+    nodes = meta[key]
     if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 1:
-        raise SolutionError(f"result folder '{folder}': {META_FILE} nodes: must be a whole number >= 1, got {nodes!r}")
+        raise SolutionError(f"result folder '{folder}': {META_FILE} {key}: must be a whole number >= 1, got {nodes!r}")
     intervals = nodes * half_cycles(cycle)
     if rows != intervals + 1:
         per = " per half cycle, full cycle" if cycle == "full" else ""

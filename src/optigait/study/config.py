@@ -1,7 +1,7 @@
 """Study configuration: a TOML file whose defaults are the paper's protocol.
 
     speed = 1.1            # the solve settings (optigait.settings): keys, defaults, allowed values
-    nodes = 50             # intervals over the half cycle (``intervals = 50`` is read too)
+    intervals = 50         # over the half cycle (``nodes = 50``, its name before v0.10.0, is read too)
     scheme = "euler"
     tolerance = 1e-6
     max_iterations = 3000

@@ -28,6 +28,7 @@ from .summary import (
     write_summary,
     write_tables,
 )
+from .overview import overview_figure
 from .tasks import task_folder
 
 UNIT = ("J1", "J2", "J3", "J4")
@@ -178,6 +179,17 @@ def _guesses(rows: list[dict]) -> list[str]:
     ]
 
 
+def _overview_cells(rows: list[dict], variant: str) -> dict:
+    """(variant, cost) -> the kept row with its agreement with the paper's knee class."""
+    cells = {}
+    for cost, r in kept(rows).items():
+        knee = r["peak_stance_knee_flexion_deg"]
+        paper = True if cost in PAPER_FLEXED else False if cost in PAPER_STRAIGHT else None
+        agrees = None if knee is None or paper is None else (knee >= KNEE_FLEXION_THRESHOLD_DEG) == paper
+        cells[(variant, cost)] = dict(r, agrees_with_paper=agrees)
+    return cells
+
+
 def _fmt(v, spec=".2f"):
     return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, spec)
 
@@ -198,6 +210,7 @@ def build_report(
     write_tables(folder, rows)
     sols = _kept_solutions(model, folder, rows)
     figs = make_figures(model, folder, sols)
+    grid = save_figure(overview_figure(_overview_cells(rows, variant), [variant], list(UNIT + VOLUME)), folder / "figures" / "overview", ("png", "svg"))["png"]
     t2, corr = table2(rows)
     solved = [r for r in rows if r["solve_time_s"] is not None]
     timing = (
@@ -212,6 +225,7 @@ def build_report(
         f"<p class='made'>{html.escape(report_text.made_with(versions(), command))}</p>",
         "<h2>Configuration</h2>" + html_parts.key_value_table(report_text.configuration(config.to_dict())),
         f"<p>{html.escape(timing)}</p>",
+        html_parts.figure(grid.read_bytes(), report_text.CAPTIONS["overview"]),
         "<h2>Compared with the paper</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in comparison(rows)) + "</ul>",
         "<h2>Table 1: cost functions</h2>" + html_parts.table(table1(), report_text.TABLE1_COLUMNS),
         "<h2>Table 2: stance knee flexion vs peak Vasti activation</h2>"

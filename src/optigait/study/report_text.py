@@ -78,6 +78,9 @@ _GAIT_PANELS = (
     "reaction force (body weights) over one gait cycle from right heel strike; grey band: Winter's mean ± 1 SD"
 )
 CAPTIONS = {
+    "overview": "At a glance: each cost's kept solution (converged and plausible, the lower objective of the guesses), "
+    "its peak stance knee flexion and impact peak of the vertical GRF; blue: the knee class (flexed ≥ 20°, or nearly straight) "
+    "is the paper's, red: it differs, grey: no converged and plausible solve.",
     "fig1_volume_weights": f"Fig. 1. Costs with muscle-volume weights (J5–J8), kept solutions: {_GAIT_PANELS}.",
     "fig2_unit_weights": f"Fig. 2. Costs with unit weights (J1–J4), kept solutions: {_GAIT_PANELS}.",
     "fig3_stick_figures": "Fig. 3. Stick figures over one gait cycle of J6 (p = 2, volume weights) and J3 "

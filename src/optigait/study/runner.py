@@ -68,7 +68,7 @@ def check_scheduler(scheduler: str) -> None:
     try:
         socket.create_connection((url.hostname, url.port), timeout=SCHEDULER_TIMEOUT_S).close()
     except OSError as exc:
-        raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
+        raise StudyError(f"scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
 
 
 def _client(scheduler: str | None, workers: int | None):
@@ -79,12 +79,11 @@ def _client(scheduler: str | None, workers: int | None):
         try:
             return Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S:g}s"), None
         except (OSError, TimeoutError) as exc:
-            raise StudyError(f"--scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
+            raise StudyError(f"scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(
         n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-        env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"},
-    )
+    )  # the workers inherit this process's BLAS thread count (optigait/__init__.py)
     return Client(cluster), cluster
 
 
@@ -174,7 +173,7 @@ def _line(task_id: str, meta: dict) -> str:
     if meta.get("skipped"):
         state = "finished earlier"
     elif meta.get("converged"):
-        state = "converged"
+        state = "converged" if (meta.get("plausibility") or {}).get("plausible") else "IMPLAUSIBLE"
     else:
         state = "NOT CONVERGED"
     obj = meta.get("objective")

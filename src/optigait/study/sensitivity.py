@@ -19,6 +19,7 @@ from ..plots.save import save_figure
 from . import html as html_parts
 from . import report_text
 from .config import StudyConfig
+from .overview import overview_figure
 from .report import build_report
 from .summary import KNEE_FLEXION_THRESHOLD_DEG, PAPER_FLEXED, PAPER_STRAIGHT, kept, read_rows, table2, write_rows
 from .tasks import VARIANTS, variant_folder
@@ -143,6 +144,8 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
     figures = folder / "figures"
     figures.mkdir(exist_ok=True)
     png = save_figure(fig, figures / "variants_dependence", ("png", "svg"))["png"]
+    cells = {(r["variant"], r["cost"]): (r if r["kept_task"] else None) for r in rows}
+    grid = save_figure(overview_figure(cells, list(config.variant_names), list(config.costs)), figures / "overview", ("png", "svg"))["png"]
     overrides = [{"variant": v.name, "overrides": "; ".join(f"{o.path} = {o.text}" for o in v.overrides), "description": v.description}
                  for v in config.variants]
     links = "".join(
@@ -160,6 +163,7 @@ def build_variant_report(folder: str | Path, config: StudyConfig, wall_time_s: f
         "<h1>optigait: the paper's protocol over model variants</h1>",
         f"<p class='made'>{html.escape(report_text.made_with(versions(), command))}</p>",
         timing,
+        html_parts.figure(grid.read_bytes(), report_text.CAPTIONS["overview"]),
         "<h2>Variants</h2>" + html_parts.table(overrides, report_text.OVERRIDE_COLUMNS) if overrides else "",
         "<h2>What the finding depends on</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in _verdicts(rows, corr, config)) + "</ul>",
         html_parts.table(rows, report_text.VARIANT_COLUMNS),

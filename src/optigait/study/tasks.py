@@ -157,8 +157,7 @@ def finished_earlier(task: Task, study: Path, config: StudyConfig) -> dict | Non
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
-    from ..analysis.metrics import metrics_or_error
-    from ..pipeline import guess_from_solution, guess_note, solve_cycle, solve_gait, track
+    from ..pipeline import describe, guess_from_solution, guess_note, solve_cycle, solve_gait, track
     from .config import config_from_dict
 
     config = config_from_dict(config_dict)
@@ -186,8 +185,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
             sol.meta["guess_converged"] = guess.converged
             if task.speed is not None:
                 sol.meta["guess_task"] = guess_id
-        sol.meta["variant"] = config.variant(task.variant).to_dict()
-        sol.meta["metrics"] = metrics_or_error(model, sol)
+        describe(model, sol, config.variant(task.variant))
         sol.meta["task"] = dict(task.record(), digest=digest)
         sol.save(folder)
         return dict(sol.meta, skipped=False)

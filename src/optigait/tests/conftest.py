@@ -11,7 +11,7 @@ from optigait.problem.costs import family_cost
 @pytest.fixture(scope="session")
 def solved(tmp_path_factory, model):
     root = tmp_path_factory.mktemp("solves")
-    settings = Settings(nodes=50)
+    settings = Settings(intervals=50)
     tracking = track(model, settings, progress=None)
     tracking.save(root / "track")
     pred = solve_gait(model, [family_cost("J2")], settings, guess_from_solution(tracking, settings), progress=None)

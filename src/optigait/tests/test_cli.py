@@ -7,7 +7,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -83,19 +82,21 @@ def test_solve_options_are_the_settings_declaration():
                 assert actions[f.name].option_strings == [f.flag, *f.flag_aliases]
                 assert actions[f.name].default == f.default == getattr(Settings(), f.name)
     args = build_parser().parse_args(["predict", "--nodes", "12", "--out", "x"])
-    assert args.nodes == 12 and args.given == {"nodes": "--nodes"}
+    assert args.intervals == 12 and args.given == {"intervals": "--nodes"}
 
 
 def test_ctrl_c_while_the_tracking_guess_is_built_is_clean(tmp_path):
     """No cached tracking solution: the tracking guess is built (Winter guess, NLP) first."""
     out, cache = tmp_path / "out", tmp_path / "cache"
-    env = dict(os.environ, OMP_NUM_THREADS="1", OPTIGAIT_CACHE=str(cache))
+    # the build waits at its start for the signal (solve.hold_point): no race with the machine's speed
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPTIGAIT_CACHE=str(cache), OPTIGAIT_TEST_HOLD="tracking guess")
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "predict", "--out", str(out)], stderr=subprocess.PIPE, text=True, env=env,
     )
     first = p.stderr.readline()
     assert "solving the tracking problem first" in first, first
-    time.sleep(0.3)  # inside the build of the guess and the NLP (about 1.5 s: the guess 0.3-0.5 s, the NLP 1 s)
+    held = p.stderr.readline()
+    assert held == "hold: tracking guess\n", held
     p.send_signal(signal.SIGINT)
     rest = p.stderr.read()
     assert p.wait(timeout=60) == 130, rest
@@ -130,7 +131,8 @@ def test_guess_from_another_model_or_corrupt_is_refused(tmp_path, solved, capsys
 
 def test_ctrl_c_leaves_no_half_written_result(tmp_path, solved):
     out = tmp_path / "out"
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    # IPOPT waits after its first iteration for the signal (solve.hold_point)
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPTIGAIT_TEST_HOLD="ipopt")
     p = subprocess.Popen(
         # 25 nodes: the interruption does not depend on the mesh, and the NLP builds faster
         [sys.executable, "-m", "optigait", "predict", "--guess", str(solved["track"]), "--nodes", "25", "--out", str(out)],
@@ -138,7 +140,8 @@ def test_ctrl_c_leaves_no_half_written_result(tmp_path, solved):
     )
     first = p.stderr.readline()  # not a terminal: a progress line as IPOPT starts, then every 5 s
     assert "iteration    0" in first, first
-    time.sleep(0.5)
+    held = p.stderr.readline()
+    assert held == "hold: ipopt\n", held
     p.send_signal(signal.SIGINT)
     rest = p.stderr.read()
     assert p.wait(timeout=60) == 130, rest

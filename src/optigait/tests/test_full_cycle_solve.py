@@ -36,7 +36,7 @@ N = 10  # intervals per half cycle
 
 @pytest.fixture(scope="module")
 def solves(model, tmp_path_factory):
-    settings = Settings(nodes=N, tolerance=1e-6)
+    settings = Settings(intervals=N, tolerance=1e-6)
     half = solve_gait(model, [family_cost("J2")], settings, data_guess(model, N, settings.speed, 0.55), progress=None)
     full_settings = dataclasses.replace(settings, cycle="full")
     full = solve_gait(model, [family_cost("J2")], full_settings, guess_from_solution(half, full_settings, model), progress=None)
@@ -67,7 +67,7 @@ def test_the_unfolded_half_cycle_solves_the_full_cycle_problem_and_a_full_solve_
 
 def test_a_full_cycle_folder_loads_as_it_was_saved_and_is_not_unfolded_again(model, solves):
     meta = json.loads((solves["root"] / "full" / "solution.json").read_text())
-    assert meta["cycle"] == "full" and meta["nodes"] == N
+    assert meta["cycle"] == "full" and meta["intervals"] == N
     loaded = load_solution(solves["root"] / "full", model)
     assert loaded.cycle == "full" and loaded.intervals == 2 * N and loaded.full_cycle(model) is loaded
     assert load_solution(solves["root"] / "half", model).cycle == "half"

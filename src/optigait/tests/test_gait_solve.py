@@ -57,7 +57,7 @@ def test_result_files_round_trip(model, solved, tmp_path):
     assert again.state_names == sol.state_names and again.control_names == sol.control_names
     meta = json.loads((solved["J2"] / "solution.json").read_text())
     for key in ("status", "converged", "objective", "cost_terms", "iterations", "solve_time_s", "build_time_s",
-                "speed_m_s", "half_cycle_duration_s", "nodes", "scheme", "model", "versions"):
+                "speed_m_s", "half_cycle_duration_s", "intervals", "scheme", "model", "versions"):
         assert key in meta
     assert meta["model"]["digest"] == model.params.digest()
     assert sol.states.shape == (51, 50)

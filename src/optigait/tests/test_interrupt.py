@@ -34,7 +34,7 @@ def test_ctrl_c_while_the_nlp_is_built_stops_before_ipopt(model, monkeypatch):
     before = signal.getsignal(signal.SIGINT)  # SIG_IGN when the suite runs as a background job
     progress = io.StringIO()
     with pytest.raises(KeyboardInterrupt):
-        track(model, Settings(nodes=25), progress=progress)
+        track(model, Settings(intervals=25), progress=progress)
     assert built["seconds"] > DELAY_S, "the NLP was built before the signal came: the test proves nothing"
     assert "iteration" not in progress.getvalue()
     assert signal.getsignal(signal.SIGINT) is before

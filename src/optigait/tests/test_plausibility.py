@@ -3,7 +3,6 @@ works on a folder of an earlier version (recomputed with the folder's own model)
 
 import copy
 import json
-import shutil
 import subprocess
 import sys
 

@@ -12,11 +12,11 @@ from optigait.problem.guess import data_guess
 
 
 def test_a_finer_mesh_continues_the_coarse_optimum(model):
-    settings = Settings(nodes=20, tolerance=1e-6, refine_from=10)
+    settings = Settings(intervals=20, tolerance=1e-6, refine_from=10)
     sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, 20, settings.speed, 0.55), progress=None, guess_description="data")
     coarse = sol.meta["coarse_solve"]
-    assert coarse["nodes"] == 10 and coarse["converged"]
-    assert sol.converged and sol.meta["nodes"] == 20
+    assert coarse["intervals"] == 10 and coarse["converged"]
+    assert sol.converged and sol.meta["intervals"] == 20
     assert sol.meta["guess"] == "data, solved first on 10 intervals"
     # the fine solve started from the coarse optimum, warm: its options say so
     assert sol.meta["ipopt_options"]["warm_start_init_point"] == "yes"
@@ -26,8 +26,8 @@ def test_a_finer_mesh_continues_the_coarse_optimum(model):
 
 
 def test_a_mesh_no_finer_than_refine_from_is_solved_directly(model):
-    settings = Settings(nodes=10, tolerance=1e-6, refine_from=10)
-    sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, settings.nodes, settings.speed, 0.55), progress=None)
+    settings = Settings(intervals=10, tolerance=1e-6, refine_from=10)
+    sol = solve_gait(model, [family_cost("J2")], settings, data_guess(model, settings.intervals, settings.speed, 0.55), progress=None)
     assert "coarse_solve" not in sol.meta
 
 
@@ -37,7 +37,7 @@ def test_a_warm_start_that_does_not_converge_in_the_coarse_budget_goes_cold(mode
     records the attempt."""
     from types import SimpleNamespace
 
-    settings = Settings(nodes=10, tolerance=1e-6)
+    settings = Settings(intervals=10, tolerance=1e-6)
     nlp = pipeline.build_gait(model, [family_cost("J2")], settings)
     start = data_guess(model, 10, settings.speed, 0.55)
     sol = pipeline.warm_or_cold(nlp, start, SimpleNamespace(meta={"iterations": 1}), progress=None)

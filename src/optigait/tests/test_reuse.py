@@ -16,7 +16,7 @@ from optigait.transcription import SCHEMES, Trajectory
 from optigait.transcription.tests.double_integrator import double_integrator
 
 
-def _digest(model, costs, settings=Settings(nodes=10), **kw):
+def _digest(model, costs, settings=Settings(intervals=10), **kw):
     return nlp_digest(build_gait(model, costs, settings, **kw).transcription)
 
 
@@ -27,9 +27,9 @@ def test_costs_of_one_weighting_are_one_nlp_and_everything_else_is_another(model
     j2 = unit.pop()
     others = [
         _digest(model, tracking_cost()),
-        _digest(model, [family_cost("J2")], Settings(nodes=11)),
-        _digest(model, [family_cost("J2")], Settings(nodes=10, speed=1.2)),
-        _digest(model, [family_cost("J2")], Settings(nodes=10, scheme="midpoint")),
+        _digest(model, [family_cost("J2")], Settings(intervals=11)),
+        _digest(model, [family_cost("J2")], Settings(intervals=10, speed=1.2)),
+        _digest(model, [family_cost("J2")], Settings(intervals=10, scheme="midpoint")),
         _digest(model, [family_cost("J2")], max_vertical_grf_bw=1.3),
         _digest(Model(apply_override(model.params, parse_override("muscles.vasti.f_max", "x0.5"))), [family_cost("J2")]),
     ]
@@ -37,7 +37,7 @@ def test_costs_of_one_weighting_are_one_nlp_and_everything_else_is_another(model
 
 
 def test_the_exponent_is_a_parameter_and_the_cost_keeps_its_value(model):
-    nlp = build_gait(model, [family_cost("J4")], Settings(nodes=10)).transcription
+    nlp = build_gait(model, [family_cost("J4")], Settings(intervals=10)).transcription
     a = np.linspace(0.05, 0.6, model.n_muscles)
     x = np.zeros(model.nx)
     x[model.slices()["a"]] = a

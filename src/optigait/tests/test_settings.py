@@ -12,7 +12,7 @@ from optigait.study.config import StudyConfigError, config_from_dict
 # one bad value per setting that a front end can give: on the command line, in a study file
 BAD = {
     "speed": ("6", 6.0),
-    "nodes": ("4", 4),
+    "intervals": ("4", 4),
     "refine_from": ("4", 4),
     "scheme": ("rk4", "rk4"),
     "tolerance": ("2", 2.0),
@@ -49,7 +49,7 @@ def test_an_old_spelling_is_named_as_typed():
         cli._settings(args)
     with pytest.raises(StudyConfigError, match=r"^intervals: must be a whole number of intervals >= 5"):
         config_from_dict({"intervals": 4})
-    assert config_from_dict({"intervals": 12}).settings().nodes == 12 == config_from_dict({"nodes": 12}).settings().intervals
+    assert config_from_dict({"intervals": 12}).settings().intervals == 12 == config_from_dict({"nodes": 12}).settings().intervals
     with pytest.raises(StudyConfigError, match="intervals: the same setting as nodes"):
         config_from_dict({"nodes": 12, "intervals": 12})
 
@@ -70,10 +70,11 @@ def test_defaults_come_from_the_declaration():
 
 
 def test_a_study_file_holds_the_same_keys_as_before():
-    """The keys of study.json's record and of the digest are the study-file keys."""
+    """The keys of study.json's record and of the digest are the study-file keys (the mesh's
+    was "nodes" before v0.10.0: still read)."""
     d = config_from_dict({"speed": 1, "nodes": 25}).to_dict()
-    assert list(d)[:6] == ["speed", "nodes", "scheme", "tolerance", "max_iterations", "tracking_effort_weight"]
-    assert d["speed"] == 1.0 and isinstance(d["speed"], float) and d["nodes"] == 25
+    assert list(d)[:6] == ["speed", "intervals", "scheme", "tolerance", "max_iterations", "tracking_effort_weight"]
+    assert d["speed"] == 1.0 and isinstance(d["speed"], float) and d["intervals"] == 25
     # the cycle came later: at its default it is left out, so older study folders keep their digest
     assert "cycle" not in d and config_from_dict({"cycle": "full"}).to_dict()["cycle"] == "full"
     assert "cycle" not in Settings().recorded() and Settings(cycle="half").recorded()["cycle"] == "half"
@@ -81,6 +82,6 @@ def test_a_study_file_holds_the_same_keys_as_before():
 
 def test_whole_numbers_and_booleans():
     assert Settings(speed=1).speed == 1.0 and isinstance(Settings(speed=1).speed, float)
-    for bad in ({"speed": True}, {"nodes": 5.0}, {"max_iterations": True}, {"duration_bounds": (0.9, 0.3)}):
+    for bad in ({"speed": True}, {"intervals": 5.0}, {"max_iterations": True}, {"duration_bounds": (0.9, 0.3)}):
         with pytest.raises(SettingsError):
             Settings(**bad)

@@ -52,7 +52,7 @@ def test_a_warm_start_with_activations_on_their_bound_is_a_number(model):
     from optigait.problem.costs import family_cost
     from optigait.problem.guess import data_guess
 
-    settings = Settings(nodes=10)
+    settings = Settings(intervals=10)
     nlp = build_gait(model, [family_cost("J1")], settings)
     guess = data_guess(model, 10, settings.speed, 0.55)
     x = guess.x.copy()

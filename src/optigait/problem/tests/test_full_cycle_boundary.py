@@ -51,8 +51,8 @@ def test_an_unfolded_half_cycle_meets_the_full_cycle_boundary(model):
 
 
 def test_a_full_cycle_has_twice_the_intervals_and_duration_bounds(model):
-    half = build_gait(model, [family_cost("J2")], Settings(nodes=10)).transcription
-    full = build_gait(model, [family_cost("J2")], Settings(nodes=10, cycle="full")).transcription
+    half = build_gait(model, [family_cost("J2")], Settings(intervals=10)).transcription
+    full = build_gait(model, [family_cost("J2")], Settings(intervals=10, cycle="full")).transcription
     assert (half.n, full.n) == (10, 20)
     assert (full.ocp.duration_lb, full.ocp.duration_ub) == (2 * half.ocp.duration_lb, 2 * half.ocp.duration_ub)
     assert full.ocp.x_ub[model.state_index("trunk_x")] > half.ocp.x_ub[model.state_index("trunk_x")]
@@ -60,7 +60,7 @@ def test_a_full_cycle_has_twice_the_intervals_and_duration_bounds(model):
 
 def test_the_half_cycle_nlp_does_not_depend_on_the_setting(model):
     """auto and half build today's half-cycle NLP for the packaged model (results stay bit-identical)."""
-    digests = {c: nlp_digest(build_gait(model, [family_cost("J2")], Settings(nodes=10, cycle=c)).transcription) for c in ("auto", "half", "full")}
+    digests = {c: nlp_digest(build_gait(model, [family_cost("J2")], Settings(intervals=10, cycle=c)).transcription) for c in ("auto", "half", "full")}
     assert digests["auto"] == digests["half"] != digests["full"]
 
 
@@ -86,7 +86,7 @@ def test_a_full_cycle_data_guess_is_periodic(model):
 
 def test_guesses_across_cycles(model):
     half = half_cycle(model, SIGNALS, nodes=10, duration=T / 2, speed=SPEED)
-    full_settings, half_settings = Settings(nodes=10, speed=SPEED, cycle="full"), Settings(nodes=10, speed=SPEED)
+    full_settings, half_settings = Settings(intervals=10, speed=SPEED, cycle="full"), Settings(intervals=10, speed=SPEED)
     unfolded = guess_from_solution(half, full_settings, model)
     assert unfolded.x.shape[0] == 21 and unfolded.duration == pytest.approx(T)
     np.testing.assert_allclose(unfolded.x, half.full_cycle(model).states, atol=1e-12)

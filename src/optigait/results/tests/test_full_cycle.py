@@ -23,7 +23,7 @@ def sol(model):
 
 def test_full_cycle_has_two_halves_on_one_time_grid(model, sol):
     full = sol.full_cycle(model)
-    assert full.nodes == 2 * N and full.meta["full_cycle"] is True
+    assert full.intervals == 2 * N and full.meta["full_cycle"] is True
     np.testing.assert_allclose(np.diff(full.time), sol.duration / N, rtol=1e-12)
     assert full.duration == pytest.approx(2 * sol.duration)
 

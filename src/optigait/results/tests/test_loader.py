@@ -32,7 +32,7 @@ def test_a_saved_folder_loads_back_exactly(model, folder):
     again = load_solution(folder, model)
     for attr in ("time", "states", "controls", "grf"):
         np.testing.assert_array_equal(getattr(again, attr), getattr(sol, attr))
-    assert again.nodes == N
+    assert again.intervals == N
 
 
 def _replace_cell(lines, row, value):

@@ -79,10 +79,10 @@ def test_killed_study_resumes_with_the_same_results(small):
     p = subprocess.Popen(
         [sys.executable, "-m", "optigait", "study", "--config", str(small["cfg"]), "--out", str(out), "--workers", "2"],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True,
-        env=dict(os.environ, OMP_NUM_THREADS="1"),
+        # the J4 solves wait after their first IPOPT iteration (solve.hold_point): killed unfinished
+        env=dict(os.environ, OMP_NUM_THREADS="1", OPTIGAIT_TEST_HOLD="ipopt"),
     )
     assert "tracking" in p.stdout.readline() and "J2-from-tracking" in p.stdout.readline()
-    time.sleep(2.0)  # the two J4 solves are being built and solved
     os.killpg(p.pid, signal.SIGKILL)  # the whole process group: the study and its workers
     p.wait()
     done_before = sorted(d.name for d in (out / "solves").iterdir() if not d.name.startswith("."))
@@ -180,7 +180,7 @@ def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
     assert r.returncode == 2 and "--scheduler: cannot reach" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
     other = tmp_path / "other.toml"
-    other.write_text(SMALL.replace("nodes = 25", "nodes = 30"))
+    other.write_text(SMALL.replace("intervals = 25", "intervals = 30"))
     before = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
     r = study("--config", str(other), "--out", str(small["out"]))
     assert r.returncode == 2 and "different configuration" in r.stderr
@@ -191,7 +191,7 @@ def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
 def test_defaults_are_the_papers_protocol():
     c = config_from_dict({})
     s = c.settings()
-    assert s.speed == 1.1 and s.nodes == 50 and s.scheme == "euler" and c.first == "J2"
+    assert s.speed == 1.1 and s.intervals == 50 and s.scheme == "euler" and c.first == "J2"
     assert c.costs == ("J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8") and c.guesses == ("tracking", "J2")
     from optigait.study.tasks import plan, priorities
 

@@ -1,0 +1,439 @@
+"""The public front door: ``predict``, ``track``, ``study``, ``sweep``, ``load`` and ``check``.
+
+Each takes the same settings as the command line, under their Python names (``intervals``,
+``max_grf``, ``set``), checks every input before any solve starts (``InputError`` names the
+field), and returns a ``Solution`` that knows its model: ``save(folder)`` writes exactly the
+folder ``optigait predict`` writes. A solution that did not converge or is implausible is
+sealed: its table and figures raise ``SealedSolutionError`` until ``unseal()`` is called.
+The command line is a thin caller of these functions.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, TextIO
+
+from . import pipeline
+from .errors import InputError
+from .results import Solution as _Saved
+from .results import SolutionError, load_solution
+
+
+class SealedSolutionError(RuntimeError):
+    """The solution is no answer (not converged, or implausible): unseal() to use it anyway."""
+
+
+@dataclass
+class Solution(_Saved):
+    """A solved gait with its model (``model``), and for a prediction against a baseline the
+    baseline's solution (``baseline``). ``metrics``, ``plausibility``: solution.json's records."""
+
+    model: Any = field(default=None, repr=False, compare=False)
+    baseline: Any = field(default=None, repr=False, compare=False)
+    _unsealed: bool = field(default=False, repr=False, compare=False)
+
+    @classmethod
+    def of(cls, sol: _Saved, model, baseline: _Saved | None = None) -> "Solution":
+        return cls(sol.time, sol.states, sol.controls, sol.grf, sol.state_names, sol.control_names, sol.meta, model, baseline)
+
+    @property
+    def metrics(self) -> dict:
+        return self.meta.get("metrics") or {}
+
+    @property
+    def plausibility(self) -> dict:
+        return self.meta.get("plausibility") or {}
+
+    @property
+    def sealed(self) -> bool:
+        return not (self.usable or self._unsealed)
+
+    def unseal(self) -> "Solution":
+        """Use a solution that is no answer (to look at what went wrong); returns itself."""
+        self._unsealed = True
+        return self
+
+    def _open(self, what: str) -> None:
+        if self.sealed:
+            why = f"not converged ({self.meta.get('status')})" if not self.converged else "implausible: " + _first(self.plausibility)
+            raise SealedSolutionError(f"{what}: the solution is {why}; call unseal() to use it anyway")
+
+    def to_pandas(self):
+        """The trajectory as a pandas DataFrame, one row per node (pandas is optional)."""
+        self._open("to_pandas")
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_pandas needs pandas (pip install pandas)") from None
+        return pd.DataFrame(self.table(), columns=self.columns())
+
+    def plot(self) -> dict:
+        """The folder's figures as matplotlib Figures, by file name (angles_grf.png, ...)."""
+        from .plots.gait import solution_figures
+
+        self._open("plot")
+        return solution_figures(self.model, self)
+
+    def save(self, folder: str | Path, figures: bool = True, extra_files: dict | None = None) -> Path:
+        """solution.json, trajectory.csv, figures/ (unless ``figures`` is False) and, against a
+        baseline, comparison.csv (.png, .pdf): the folder the command line writes."""
+        files = dict(extra_files or {})
+        if figures and self.model is not None:
+            from .plots.gait import save_solution_figures
+
+            files["figures"] = lambda p: (p.mkdir(), save_solution_figures(self.model, self, p))
+        if self.baseline is not None:
+            files.update(_comparison_files(self, figures))
+        return _Saved.save(self, folder, extra_files=files)
+
+    def comparison_lines(self) -> list[str]:
+        """The main gait measures against the baseline's, a line each ([] without a baseline)."""
+        if self.baseline is None:
+            return []
+        from .analysis.compare import main_lines
+
+        return main_lines(_comparison_rows(self), ("baseline", self.meta.get("variant", {}).get("name") or "prediction"))
+
+
+def _first(plausibility: dict) -> str:
+    from .analysis.plausibility import first_finding
+
+    return first_finding(plausibility)
+
+
+def _comparison_rows(sol: Solution) -> list[dict]:
+    from .analysis.compare import comparison_rows, measures_of, solution_model
+
+    base_model = solution_model(sol.baseline)
+    return comparison_rows(measures_of(sol.baseline, base_model), measures_of(sol, sol.model))
+
+
+def _comparison_files(sol: Solution, figures: bool) -> dict:
+    from .analysis.compare import solution_model, write_comparison_csv
+
+    rows = _comparison_rows(sol)
+    files = {"comparison.csv": lambda p: write_comparison_csv(p, rows)}
+    if figures:
+        from .plots.compare import comparison_figure
+
+        label = sol.meta.get("variant", {}).get("name") or "prediction"
+        fig = comparison_figure([("baseline", solution_model(sol.baseline) or sol.model, sol.baseline), (label, sol.model, sol)])
+        files.update({f"comparison.{ext}": lambda p: fig.savefig(p, dpi=90) for ext in ("png", "pdf")})
+    return files
+
+
+# ---------------------------------------------------------------------------------- inputs
+def model_of(params: str | Path | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None):
+    """(Model, Variant): the parameter file (default: packaged) with the variant file and
+    ``set`` overrides ("NAME=VALUE" strings, or a {NAME: VALUE} dict) applied in that order."""
+    from .model import Model, ParameterError, load_parameters
+    from .model.variants import command_line_variant
+
+    assignments = [f"{k}={v}" for k, v in set.items()] if isinstance(set, dict) else list(set or ())
+    try:
+        chosen = command_line_variant(None if variant is None else str(variant), assignments)
+    except ParameterError as exc:
+        raise InputError("variant" if str(exc).startswith("--variant") else "set", _unprefixed(exc)) from None
+    try:
+        base = load_parameters(params)
+    except ParameterError as exc:
+        raise InputError("params", str(exc)) from None
+    try:
+        return Model(chosen.apply(base)), chosen
+    except ParameterError as exc:
+        raise InputError("set", _unprefixed(exc)) from None
+
+
+def _unprefixed(exc: Exception) -> str:
+    text = str(exc)
+    for prefix in ("--set ", "--variant "):
+        text = text.removeprefix(prefix)
+    return text
+
+
+def settings_of(**values):
+    """Settings from keyword values by their Python names; None means the default."""
+    from .settings import Settings, SettingsError
+
+    try:
+        return Settings(**{k: v for k, v in values.items() if v is not None})
+    except SettingsError as exc:
+        raise InputError(exc.field.name, exc.problem) from None
+    except TypeError as exc:
+        raise InputError("settings", str(exc)) from None
+
+
+def _cycle(model, settings, variant) -> str:
+    from .model.variants import one_sided_entries
+    from .problem.gait import choose_cycle
+    from .settings import SettingsError
+
+    try:
+        return choose_cycle(model.params, settings.cycle, one_sided_entries(variant))
+    except SettingsError as exc:
+        raise InputError(exc.field.name, exc.problem) from None
+
+
+def costs_of(cost: str, p: float | None = None, weighting: str | None = None) -> list:
+    from .problem.costs import METABOLIC, CostError, Metabolic, custom_cost, named_cost
+
+    if cost == METABOLIC:
+        if p is not None or weighting is not None:
+            raise InputError("p" if p is not None else "weighting", f"only for Eq. 9 costs (J1..J8), not cost {METABOLIC}")
+        return [Metabolic()]
+    try:
+        family = named_cost(cost)  # an unknown cost is an error even when p replaces its exponent
+        if p is not None or weighting is not None:
+            return [custom_cost(p if p is not None else family.exponent, weighting or family.weighting)]
+        return [family]
+    except CostError as exc:
+        name, _, problem = str(exc).removeprefix("--").partition(": ")
+        raise InputError(name if problem else "cost", problem or str(exc)) from None
+
+
+def _result(folder_or_solution, model, field_name: str, same_parameters: bool) -> _Saved:
+    if isinstance(folder_or_solution, _Saved):
+        return folder_or_solution
+    try:
+        return load_solution(folder_or_solution, model, same_parameters=same_parameters)
+    except SolutionError as exc:
+        raise InputError(field_name, str(exc)) from None
+
+
+def _baseline(baseline, model, cost: str) -> _Saved | None:
+    """The baseline, checked before any work: a converged and plausible solution of the same cost."""
+    from .analysis.plausibility import first_finding, plausibility
+    from .analysis.plausibility import recorded_model
+
+    if baseline is None:
+        return None
+    sol = _result(baseline, model, "baseline", same_parameters=False)
+    name = ((sol.meta.get("problem") or {}).get("costs") or [{}])[0].get("name")
+    where = f"'{baseline}'" if not isinstance(baseline, _Saved) else "the solution"
+    if name not in (None, cost):
+        raise InputError("baseline", f"{where} was solved with cost {name}, this prediction uses {cost}")
+    try:
+        verdict = plausibility(recorded_model(sol), sol)
+    except SolutionError as exc:
+        raise InputError("baseline", f"{where}: cannot check its plausibility: {exc}") from None
+    if not verdict["plausible"]:
+        raise InputError("baseline", f"{where} is implausible: {first_finding(verdict)}")
+    if not sol.converged:
+        raise InputError("baseline", f"{where} did not converge ({sol.meta.get('status')})")
+    return sol
+
+
+def _guess_words(where, guess_sol: _Saved, model, what: str) -> str:
+    """How solution.json describes a guess; a solution of another variant is only a starting
+    point: allowed, and recorded."""
+    description = f"{what} {where}" if not isinstance(where, _Saved) else f"{what} (a Solution object)"
+    digest = guess_sol.meta.get("model", {}).get("digest")
+    if digest != model.params.digest():
+        description += f" (another variant: {guess_sol.meta.get('variant', {}).get('name', 'unknown')}, digest {digest})"
+    return description
+
+
+def check_max_grf(max_grf: float | None) -> None:
+    from .problem.costs import CostError
+    from .problem.gait import check_max_grf as check
+
+    try:
+        check(max_grf)
+    except CostError as exc:
+        raise InputError("max_grf", str(exc).partition(": ")[2] or str(exc)) from None
+
+
+# ---------------------------------------------------------------------------------- solves
+def predict(
+    cost: str = "J4", *, speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None,
+    set: Iterable[str] | dict | None = None, params: str | Path | None = None, guess=None, baseline=None,
+    max_grf: float | None = None, cycle: str | None = None, p: float | None = None, weighting: str | None = None,
+    progress: TextIO | None = None, **settings,
+) -> Solution:
+    """Predict gait from an optimality principle: ``cost`` J1..J8 or "metabolic" (``p``,
+    ``weighting``: a custom Eq. 9 cost). ``guess``: a result folder or Solution to start from
+    (default: ``baseline`` if given, else the cached tracking solution of Winter's data);
+    ``baseline``: the unchanged model's solution of the same cost, compared with the
+    prediction. Other settings by name (``scheme``, ``tolerance``, ``max_iterations``,
+    ``refine_from``, ``tracking_effort_weight``); ``progress``: a stream for progress lines."""
+    model, chosen = model_of(params, variant, set)
+    s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
+    solve_cycle = _cycle(model, s, chosen)
+    costs = costs_of(cost, p, weighting)
+    check_max_grf(max_grf)
+    base = _baseline(baseline, model, costs[0].name)
+    if guess is not None or base is not None:
+        # the baseline's optimum is the closest start for a changed model: the prediction then
+        # says how that gait adapts, not which other optimum the tracking guess leads to
+        start = base if guess is None else _result(guess, model, "guess", same_parameters=False)
+        description = _guess_words(guess if guess is not None else baseline, start, model, "result folder" if guess is not None else "baseline")
+    else:
+        start, folder = pipeline.cached_tracking(model, s, progress=progress)
+        description = f"tracking solution (cache {folder})"
+    description += pipeline.guess_note(start, solve_cycle)
+    sol = pipeline.solve_gait(
+        model, costs, s, pipeline.guess_from_solution(start, s, model), progress=progress, label=f"{costs[0].name} ",
+        guess_description=description, max_vertical_grf_bw=max_grf,
+    )
+    return Solution.of(pipeline.describe(model, sol, chosen), model, base)
+
+
+def track(
+    *, data: Iterable[str | Path] | None = None, map: str | Path | None = None, cycle_duration: float | None = None,
+    speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None,
+    params: str | Path | None = None, cycle: str | None = None, progress: TextIO | None = None, **settings,
+) -> Solution:
+    """Track Winter's normative data (default: at its speed and cycle time), or your own
+    (``data``: .mot/.sto/.csv files sharing one time column; ``map``: the TOML that maps
+    their columns to the model's signals)."""
+    model, chosen = model_of(params, variant, set)
+    s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
+    _cycle(model, s, chosen)
+    if data is None and (map is not None or cycle_duration is not None):
+        raise InputError("map" if map is not None else "cycle_duration", "only with data")
+    gait_data = _gait_data(data, model, map, cycle_duration, speed) if data is not None else None
+    sol = pipeline.track(model, s, speed=speed, progress=progress, data=gait_data)
+    return Solution.of(pipeline.describe(model, sol, chosen), model)
+
+
+def _gait_data(files, model, map_file, cycle_duration, speed):
+    from .problem.data_files import read_gait_data
+    from .problem.gait_data import GaitDataError
+
+    files = [files] if isinstance(files, (str, Path)) else list(files)
+    try:
+        return read_gait_data(files, model.params.body_weight, map_file, cycle_duration, speed)
+    except GaitDataError as exc:
+        raise InputError("data", str(exc)) from None
+
+
+def load(folder: str | Path) -> Solution:
+    """A result folder of any optigait version that records its model, with that model."""
+    from .analysis.plausibility import plausibility, recorded_model
+
+    try:
+        sol = load_solution(folder)
+        model = recorded_model(sol)
+    except SolutionError as exc:
+        raise InputError("folder", str(exc)) from None
+    if "plausibility" not in sol.meta:  # a folder of an earlier version: its verdict now
+        sol.meta["plausibility"] = plausibility(model, sol)
+    return Solution.of(sol, model)
+
+
+def check(folder: str | Path) -> dict:
+    """The plausibility verdict of a result folder, recomputed with the folder's own model."""
+    from .analysis.plausibility import folder_verdict
+
+    try:
+        return folder_verdict(folder)[1]
+    except SolutionError as exc:
+        raise InputError("folder", str(exc)) from None
+
+
+# ---------------------------------------------------------------------------------- studies
+@dataclass(frozen=True)
+class StudyResult:
+    folder: Path
+    report: Path
+    summary: Path
+    wall_time_s: float
+    unsolved: tuple[str, ...]  # what has no converged and plausible solution
+
+    @property
+    def complete(self) -> bool:
+        return not self.unsolved
+
+
+def study(config: str | Path | dict | None = None, *, out: str | Path, workers: int | None = None, scheduler: str | None = None,
+          progress: TextIO | None | str = "stdout", command: str | None = None) -> StudyResult:
+    """Run (or resume) a study: the paper's protocol by default, or a study file (or its
+    parsed dict): variants, custom costs, speeds. Every solve is a Dask task."""
+    from .study.config import StudyConfig, StudyConfigError, config_from_dict, load_config
+
+    try:
+        cfg = config if isinstance(config, StudyConfig) else config_from_dict(config) if isinstance(config, dict) else load_config(config)
+    except StudyConfigError as exc:
+        raise InputError("config", str(exc)) from None
+    return _run(cfg, out, workers, scheduler, progress, command)
+
+
+def sweep(speeds, *, cost: str | Iterable[str] = "J2", out: str | Path, variant: str | Path | None = None,
+          set: Iterable[str] | dict | None = None, workers: int | None = None, scheduler: str | None = None,
+          progress: TextIO | None | str = "stdout", command: str | None = None, **settings) -> StudyResult:
+    """Predictions over a range of speeds ("0.8:1.6:0.1", "0.8,1.0", or numbers), each speed
+    from its neighbour's solution, as a study of one chain per cost."""
+    from .study.config import StudyConfig, StudyConfigError
+    from .study.speeds import SpeedsError, parse_speeds
+
+    try:
+        values = parse_speeds(speeds if isinstance(speeds, str) else ",".join(f"{v:g}" for v in speeds))
+    except SpeedsError as exc:
+        raise InputError("speeds", str(exc)) from None
+    model, chosen = model_of(None, variant, set)  # a sweep solves the packaged model (its workers rebuild it)
+    s = settings_of(**settings)
+    _cycle(model, s, chosen)
+    costs = tuple(c.strip() for c in cost.split(",")) if isinstance(cost, str) else tuple(cost)
+    try:
+        cfg = StudyConfig(solve=s, costs=costs, speeds=values, base=chosen)
+    except StudyConfigError as exc:  # the costs are all that is left to check
+        raise InputError("cost", str(exc).removeprefix("costs: ")) from None
+    return _run(cfg, out, workers, scheduler, progress, command)
+
+
+def _run(cfg, out, workers, scheduler, progress, command) -> StudyResult:
+    import io
+    import time
+
+    from .study.runner import StudyError, run_study
+
+    if workers is not None and workers < 1:
+        raise InputError("workers", f"must be >= 1, got {workers}")
+    folder = Path(out)
+    t0 = time.perf_counter()
+    try:
+        stream = sys.stdout if progress == "stdout" else progress or io.StringIO()  # "stdout": the stream of the call's time
+        run_study(cfg, folder, scheduler=scheduler, workers=workers, stream=stream)
+    except StudyError as exc:
+        text = str(exc)
+        if text.startswith("scheduler: "):
+            raise InputError("scheduler", text.removeprefix("scheduler: ")) from None
+        raise InputError("out", text) from None
+    wall = time.perf_counter() - t0
+    report = study_report(folder, cfg, wall, command)
+    summary = folder / ("speeds.csv" if cfg.speeds else "variants.csv" if cfg.variants else "summary.csv")
+    return StudyResult(folder, report, summary, wall, tuple(_unsolved(folder, cfg)))
+
+
+def study_report(folder: Path, cfg, wall: float | None = None, command: str | None = None) -> Path:
+    from .study.report import build_report
+    from .study.sensitivity import build_variant_report
+    from .study.sweep import build_sweep_report
+
+    if cfg.speeds:
+        return build_sweep_report(folder, cfg, wall_time_s=wall, command=command)
+    if cfg.variants:
+        return build_variant_report(folder, cfg, wall_time_s=wall, command=command)
+    return build_report(folder, cfg, wall_time_s=wall, command=command)
+
+
+def _unsolved(folder: Path, cfg) -> list[str]:
+    """What has no converged and plausible solution: costs (of each variant), or a sweep's cost and speed."""
+    from .study.summary import kept, read_rows
+    from .study.sweep import speed_rows
+    from .study.tasks import variant_folder
+
+    if cfg.speeds:
+        return [f"{r['cost']} at {r['speed_m_s']:g} m/s" for r in speed_rows(folder, cfg) if not (r["converged"] and r["plausible"] is True)]
+    missing = []
+    for name in cfg.variant_names:
+        rows = read_rows(variant_folder(folder, cfg, name), cfg, name)
+        missing += [f"{name}/{c}" if cfg.variants else c for c in sorted({r["cost"] for r in rows} - set(kept(rows)))]
+    return missing
+
+
+__all__ = [
+    "InputError", "SealedSolutionError", "Solution", "StudyResult", "check", "load", "predict", "study", "sweep", "track",
+]

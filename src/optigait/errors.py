@@ -1,0 +1,30 @@
+"""One vocabulary for bad input: ``InputError`` names the field by its Python name, and each
+front end words it in its own spelling (``--max-grf`` on the command line, ``max_grf`` in a
+study file or in Python)."""
+
+from __future__ import annotations
+
+# Python name -> command-line spelling, where the flag is not "--" + the name with "-" for "_"
+_CLI = {"set": "--set", "params": "--params", "folder": "DIR", "data": "--data", "map": "--map", "config": "--config"}
+
+
+class InputError(ValueError):
+    """Bad input: ``field`` (the Python name of the argument or setting) and ``problem``."""
+
+    def __init__(self, field: str, problem: str):
+        super().__init__(f"{field}: {problem}")
+        self.field, self.problem = field, problem
+
+    def worded(self, front_end: str = "python") -> str:
+        return f"{spelling(self.field, front_end)}: {self.problem}"
+
+
+def spelling(name: str, front_end: str) -> str:
+    """How ``front_end`` ("cli", "study" or "python") spells the field ``name``."""
+    if front_end != "cli":
+        return name
+    from .settings import FIELD
+
+    if name in FIELD and FIELD[name].flag:
+        return FIELD[name].flag
+    return _CLI.get(name, "--" + name.replace("_", "-"))

@@ -1,0 +1,92 @@
+"""The Python front door: the same answer and the same folder as the command line, sealed
+solutions, one error vocabulary, and README's Python blocks run as written."""
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import optigait
+from optigait.results.solution import META_FILE
+
+README = Path(__file__).resolve().parents[3] / "README.md"
+
+
+def _files(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+def test_predict_saves_the_folder_the_command_line_writes(solved, tmp_path):
+    sol = optigait.predict("J2", intervals=20, guess=solved["track"])
+    assert isinstance(sol, optigait.Solution) and sol.converged and sol.plausible
+    sol.save(tmp_path / "api")
+    r = subprocess.run(
+        [sys.executable, "-m", "optigait", "predict", "--cost", "J2", "--intervals", "20", "--guess", str(solved["track"]),
+         "--out", str(tmp_path / "cli"), "--quiet"], capture_output=True, text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1].startswith("converged, plausible")
+    assert _files(tmp_path / "api") == _files(tmp_path / "cli")
+    api, cli = (json.loads((tmp_path / k / META_FILE).read_text()) for k in ("api", "cli"))
+    assert api["objective"] == cli["objective"] and api["metrics"] == cli["metrics"] and api["plausibility"] == cli["plausibility"]
+    assert set(api) == set(cli)
+    table = sol.to_pandas()
+    assert list(table.columns) == sol.columns() and len(table) == 21
+    figures = sol.plot()
+    assert set(figures) == {"angles_grf.png", "activations.png", "stick_figure.png"}
+    again = optigait.load(tmp_path / "cli")
+    assert again.meta["objective"] == cli["objective"] and not again.sealed
+    assert again.plausibility == cli["plausibility"] and again.model.params.digest() == cli["model"]["digest"]
+
+
+def test_a_failed_solve_is_sealed_until_unsealed(solved, tmp_path):
+    sol = optigait.predict("J2", intervals=10, guess=solved["track"], max_iterations=2)
+    assert not sol.converged and sol.sealed
+    with pytest.raises(optigait.SealedSolutionError, match="not converged"):
+        sol.to_pandas()
+    with pytest.raises(optigait.SealedSolutionError):
+        sol.plot()
+    sol.save(tmp_path / "failed", figures=False)  # a failure is a result too: saved with its verdict
+    assert json.loads((tmp_path / "failed" / META_FILE).read_text())["converged"] is False
+    assert len(sol.unseal().to_pandas()) == 11
+
+
+@pytest.mark.parametrize("kwargs, field, words", [
+    ({"cost": "J9"}, "cost", "unknown cost 'J9'"),
+    ({"max_grf": 0.5}, "max_grf", "must be > 1 body weight"),
+    ({"intervals": 3}, "intervals", "whole number of intervals >= 5"),
+    ({"set": {"joints.knee.phi_max": "abc"}}, "set", "joints.knee.phi_max: cannot read 'abc'"),
+    ({"set": ["contact.tension=sometimes"]}, "set", "unknown law 'sometimes'"),
+    ({"guess": "no/such/folder"}, "guess", "not found"),
+    ({"p": 2, "cost": "metabolic"}, "p", "only for Eq. 9 costs"),
+])
+def test_bad_input_names_the_field_in_pythons_spelling(kwargs, field, words, monkeypatch):
+    def started(*args, **kw):
+        raise AssertionError("a solve started although the input was bad")
+
+    monkeypatch.setattr("optigait.pipeline.solve_gait", started)
+    monkeypatch.setattr("optigait.pipeline.cached_tracking", started)
+    with pytest.raises(optigait.InputError) as caught:
+        optigait.predict(**kwargs)
+    assert caught.value.field == field and words in str(caught.value) and str(caught.value).startswith(f"{field}: ")
+    cli = caught.value.worded("cli")
+    assert cli.startswith("--") and "_" not in cli.split(":")[0]
+
+
+def _python_blocks(text: str) -> list[str]:
+    return re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
+
+
+def test_readme_python_blocks_run_as_written(tmp_path):
+    blocks = _python_blocks(README.read_text())
+    assert blocks, "README has no ```python block"
+    script = tmp_path / "readme.py"
+    script.write_text("\n".join(blocks))
+    r = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
+                       env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "out" / "J2" / META_FILE).is_file()

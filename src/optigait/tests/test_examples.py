@@ -1,0 +1,47 @@
+"""examples/ run as a user runs them, on a coarse mesh (one tracking cache for all of them)."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+INTERVALS = "10"  # the examples' own default is the paper's 50
+
+
+@pytest.fixture(scope="module")
+def examples_cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("examples-cache")
+
+
+def _run(name: str, out: Path, cache: Path, *extra: str) -> subprocess.CompletedProcess:
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / name), "--intervals", INTERVALS, "--out", str(out), *extra],
+        capture_output=True, text=True, env=dict(os.environ, OPTIGAIT_CACHE=str(cache)),
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    return r
+
+
+def test_the_prediction_example_writes_a_result_with_figures(tmp_path, examples_cache):
+    r = _run("predict.py", tmp_path / "J2", examples_cache)
+    assert "J2: converged True" in r.stdout
+    assert (tmp_path / "J2" / "figures" / "angles_grf.png").stat().st_size > 1000
+    assert "plausibility" in json.loads((tmp_path / "J2" / "solution.json").read_text())
+
+
+def test_the_intervention_example_compares_with_its_baseline(tmp_path, examples_cache):
+    r = _run("intervention.py", tmp_path / "iv", examples_cache)
+    assert (tmp_path / "iv" / "weak-plantarflexors" / "comparison.csv").is_file()
+    assert "peak_stance_knee_flexion_deg" in r.stdout or "knee" in r.stdout
+
+
+def test_the_variant_study_example_reports_every_variant(tmp_path, examples_cache):
+    r = _run("variant_study.py", tmp_path / "study", examples_cache, "--workers", "1")
+    assert "finished in" in r.stdout
+    rows = (tmp_path / "study" / "variants.csv").read_text().splitlines()
+    assert {line.split(",")[0] for line in rows[1:]} == {"baseline", "knee-limit-minus5", "knee-limit-plus5"}
+    assert (tmp_path / "study" / "report.html").stat().st_size > 10_000
