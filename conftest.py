@@ -28,7 +28,7 @@ def model():
 # first; the ~300 short tests (~35 s) fill in after them. Left to xdist, the groups went to
 # whichever worker asked first and one worker could end up with three of them (185 s on 2 cores
 # against 157 s in another run of the same code).
-LANES = {"solved": "lane-a", "seeds": "lane-a", "small": "lane-b", "solves": "lane-b", "swept": "lane-b"}
+LANES = {"solved": "lane-a", "seeds": "lane-a", "small": "lane-b", "solves": "lane-b", "swept": "lane-b", "examples_cache": "lane-b"}
 
 
 def pytest_collection_modifyitems(config, items):

@@ -2,7 +2,7 @@
 packaged model; -5 deg, the gait2d manual's text; +5 deg, its spreadsheet), J2 from the
 tracking solution, compared in one report.
 
-    python examples/variant_study.py [--intervals 50] [--workers 2] [--out out/examples/variant-study]
+    python examples/variant_study.py [--intervals 50] [--workers 2] [--knee-limits -5,5] [--out out/examples/variant-study]
 """
 
 import argparse
@@ -15,16 +15,15 @@ def main() -> None:
     ap.add_argument("--intervals", type=int, default=50)
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--out", default="out/examples/variant-study")
+    ap.add_argument("--knee-limits", default="-5,5", help="knee extension limits [deg] of the variants (default -5,5)")
     args = ap.parse_args()
+    limits = [float(v) for v in args.knee_limits.split(",")]
 
     config = {
         "intervals": args.intervals,
         "costs": ["J2"],
         "guesses": ["tracking"],
-        "variants": [
-            {"name": "knee-limit-minus5", "set": {"joints.knee.phi_max": "-5 deg"}},
-            {"name": "knee-limit-plus5", "set": {"joints.knee.phi_max": "5 deg"}},
-        ],
+        "variants": [{"name": f"knee-limit-{'minus' if v < 0 else 'plus'}{abs(v):g}", "set": {"joints.knee.phi_max": f"{v:g} deg"}} for v in limits],
     }
     result = optigait.study(config, out=args.out, workers=args.workers)
     print(f"finished in {result.wall_time_s:.0f} s; {result.summary}; report {result.report}")

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, TextIO
 
-from . import pipeline
 from .errors import InputError
 from .results import Solution as _Saved
 from .results import SolutionError, load_solution
@@ -160,7 +159,7 @@ def settings_of(**values):
     try:
         return Settings(**{k: v for k, v in values.items() if v is not None})
     except SettingsError as exc:
-        raise InputError(exc.field.name, exc.problem) from None
+        raise InputError(exc.field, exc.problem) from None
     except TypeError as exc:
         raise InputError("settings", str(exc)) from None
 
@@ -173,7 +172,7 @@ def _cycle(model, settings, variant) -> str:
     try:
         return choose_cycle(model.params, settings.cycle, one_sided_entries(variant))
     except SettingsError as exc:
-        raise InputError(exc.field.name, exc.problem) from None
+        raise InputError(exc.field, exc.problem) from None
 
 
 def costs_of(cost: str, p: float | None = None, weighting: str | None = None) -> list:
@@ -258,6 +257,8 @@ def predict(
     ``baseline``: the unchanged model's solution of the same cost, compared with the
     prediction. Other settings by name (``scheme``, ``tolerance``, ``max_iterations``,
     ``refine_from``, ``tracking_effort_weight``); ``progress``: a stream for progress lines."""
+    from . import pipeline  # here, not at the top: the input checks above it stay fast
+
     model, chosen = model_of(params, variant, set)
     s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
     solve_cycle = _cycle(model, s, chosen)
@@ -288,6 +289,8 @@ def track(
     """Track Winter's normative data (default: at its speed and cycle time), or your own
     (``data``: .mot/.sto/.csv files sharing one time column; ``map``: the TOML that maps
     their columns to the model's signals)."""
+    from . import pipeline
+
     model, chosen = model_of(params, variant, set)
     s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
     _cycle(model, s, chosen)

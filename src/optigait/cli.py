@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from . import __version__
+from .errors import InputError
 from .settings import FIELDS
 from .settings import default as default_setting
 
@@ -499,6 +500,9 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except UsageError as exc:
         print(f"optigait {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except InputError as exc:  # every layer's bad-input error, worded for the command line
+        print(f"optigait {args.command}: error: {exc.worded('cli')}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"optigait {args.command}: interrupted", file=sys.stderr)

@@ -9,14 +9,20 @@ _CLI = {"set": "--set", "params": "--params", "folder": "DIR", "data": "--data",
 
 
 class InputError(ValueError):
-    """Bad input: ``field`` (the Python name of the argument or setting) and ``problem``."""
+    """Bad input: ``field`` (the Python name of the argument or setting, or the file or path
+    the problem is in) and ``problem``. Every error of bad input in optigait is one (the
+    layers' own classes derive from it); given one text "field: problem", it is split there."""
 
-    def __init__(self, field: str, problem: str):
-        super().__init__(f"{field}: {problem}")
+    def __init__(self, field: str, problem: str | None = None):
+        if problem is None:
+            field, sep, problem = field.partition(": ")
+            if not sep:
+                field, problem = "", field
+        super().__init__(f"{field}: {problem}" if field else problem)
         self.field, self.problem = field, problem
 
     def worded(self, front_end: str = "python") -> str:
-        return f"{spelling(self.field, front_end)}: {self.problem}"
+        return f"{spelling(self.field, front_end)}: {self.problem}" if self.field else self.problem
 
 
 def spelling(name: str, front_end: str) -> str:

@@ -14,6 +14,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from .errors import InputError
 from .transcription import SCHEMES
 
 MAX_SPEED = 5.0  # m/s: faster is not walking, and not a model regime we check
@@ -155,16 +156,16 @@ def default(name: str):
     return FIELD[name].default
 
 
-class SettingsError(ValueError):
-    """An invalid setting. ``field``: the Field, ``problem``: what is wrong, without the name;
-    ``worded(front_end)``: the message in that front end's spelling of the field."""
+class SettingsError(InputError):
+    """An invalid setting. ``setting``: the Field (``field``: its name), ``problem``: what is
+    wrong, without the name; ``worded(front_end)``: the message in that front end's spelling."""
 
-    def __init__(self, field: Field, problem: str):
-        super().__init__(f"{field.name}: {problem}")
-        self.field, self.problem = field, problem
+    def __init__(self, setting: Field, problem: str):
+        super().__init__(setting.name, problem)
+        self.setting = setting
 
-    def worded(self, front_end: str, spelled: str | None = None) -> str:
-        return f"{spelled or self.field.spelling(front_end)}: {self.problem}"
+    def worded(self, front_end: str = "python", spelled: str | None = None) -> str:
+        return f"{spelled or self.setting.spelling(front_end)}: {self.problem}"
 
 
 def check(name: str, value) -> None:

@@ -19,6 +19,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from ..errors import InputError
 from .units import to_si
 
 SIDES = ("r", "l")
@@ -41,7 +42,7 @@ MUSCLE_GROUPS = (
 DEFAULT_FILE = "gait2d_2010.toml"
 
 
-class ParameterError(ValueError):
+class ParameterError(InputError):
     """A parameter file or value is invalid; the message names the field."""
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from ..errors import InputError
 from ..model import Model
 from ..settings import TRACKING_EFFORT_WEIGHT
 from .gait_data import ANGLE_SIGNALS, GRF_SIGNALS, TRACKED, GaitData
@@ -35,7 +36,7 @@ COST_FAMILY: dict[str, tuple[float, str]] = {
 }
 
 
-class CostError(ValueError):
+class CostError(InputError):
     """An invalid cost specification; the message names the field."""
 
 

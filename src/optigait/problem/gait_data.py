@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
+
 ANGLE_SIGNALS = ("hip", "knee", "ankle")
 GRF_SIGNALS = ("grf_x", "grf_y")
 SIDES = ("r", "l")
@@ -21,7 +23,7 @@ OPTIONAL = tuple(f"{s}_{side}" for side in SIDES for s in GRF_SIGNALS)
 TRACKED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS + GRF_SIGNALS)
 
 
-class GaitDataError(ValueError):
+class GaitDataError(InputError):
     """Unusable gait data; the message names the file, column or field."""
 
 

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..atomic import atomic_folder
 from ..model import Model
 from ..model.gait2d import GRF_NAMES
@@ -31,7 +32,7 @@ GRF_COLUMNS = GRF_NAMES  # the model's ground reaction rows, by name
 FORMAT_VERSION = 1
 
 
-class SolutionError(ValueError):
+class SolutionError(InputError):
     """A result folder is missing, corrupt, or belongs to another model."""
 
 

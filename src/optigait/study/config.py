@@ -40,6 +40,7 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..errors import InputError
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, one_sided_entries, variant_from_dict
 from ..problem.gait import choose_cycle
@@ -54,7 +55,7 @@ NOT_WITH_SPEEDS = ("speed", "first", "guesses", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
 
 
-class StudyConfigError(ValueError):
+class StudyConfigError(InputError):
     """A bad study file; the message names the key."""
 
 
@@ -199,7 +200,7 @@ def _settings(values: dict) -> Settings:
     try:
         return Settings(**{name: value for name, (_, value) in given.items()})
     except SettingsError as exc:
-        raise StudyConfigError(exc.worded("study", given.get(exc.field.name, (None,))[0])) from None
+        raise StudyConfigError(exc.worded("study", given.get(exc.field, (None,))[0])) from None
 
 
 def config_from_dict(doc: dict) -> StudyConfig:

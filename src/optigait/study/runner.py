@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TextIO
 from urllib.parse import urlsplit
 
+from ..errors import InputError
 from ..atomic import write_text
 from ..model import Model
 from .config import StudyConfig
@@ -19,7 +20,7 @@ from .tasks import Task, finished_earlier, plan, priorities, run_task, variant_f
 STUDY_FILE = "study.json"
 
 
-class StudyError(RuntimeError):
+class StudyError(InputError):
     """The study cannot run as asked; the message says why in one line."""
 
 

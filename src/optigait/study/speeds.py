@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import math
 
+from ..errors import InputError
 from ..settings import FIELD
 
 MAX_SPEEDS = 50  # a sweep is a chain of solves; more than this is a mistake in the step, not a study
 _DIGITS = 9  # speeds are rounded to this many decimals, so 0.8 + 3 * 0.1 is 1.1 and not 1.1000000000000003
 
 
-class SpeedsError(ValueError):
+class SpeedsError(InputError):
     """Bad speeds; the message says what is wrong without naming the option or key."""
 
 

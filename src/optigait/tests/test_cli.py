@@ -197,14 +197,14 @@ def test_non_converged_solve_is_marked_everywhere(tmp_path, solved, capsys):
         (lambda c: [c.__setitem__(k, v[:4]) for k, v in list(c.items())], "fewer than one gait cycle"),
     ],
 )
-def test_bad_tracking_data_is_one_line_before_any_solve(tmp_path, change, words):
+def test_bad_tracking_data_is_one_line_before_any_solve(tmp_path, change, words, capsys):
     from optigait.problem.tests.test_data_files import _cycle, write_mot
 
     cols = _cycle()
     change(cols)
     data = write_mot(tmp_path / "walk.mot", cols, True)
     out = tmp_path / "out"
-    r = run("track", "--data", str(data), "--out", str(out))
+    r = in_process(capsys, "track", "--data", str(data), "--out", str(out))
     assert r.returncode == 2 and "Traceback" not in r.stderr
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("optigait track: error: --data:") and words in lines[0]

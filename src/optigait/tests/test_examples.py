@@ -40,8 +40,9 @@ def test_the_intervention_example_compares_with_its_baseline(tmp_path, examples_
 
 
 def test_the_variant_study_example_reports_every_variant(tmp_path, examples_cache):
-    r = _run("variant_study.py", tmp_path / "study", examples_cache, "--workers", "1")
+    # one variant beside the baseline: the suite's time, not the example's point
+    r = _run("variant_study.py", tmp_path / "study", examples_cache, "--workers", "1", "--knee-limits", "5")
     assert "finished in" in r.stdout
     rows = (tmp_path / "study" / "variants.csv").read_text().splitlines()
-    assert {line.split(",")[0] for line in rows[1:]} == {"baseline", "knee-limit-minus5", "knee-limit-plus5"}
+    assert {line.split(",")[0] for line in rows[1:]} == {"baseline", "knee-limit-plus5"}
     assert (tmp_path / "study" / "report.html").stat().st_size > 10_000

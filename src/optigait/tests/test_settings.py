@@ -31,7 +31,7 @@ def test_the_error_carries_the_field_and_each_front_end_spells_it(name):
     field = FIELD[name]
     with pytest.raises(SettingsError) as raised:
         Settings(**{name: BAD[name][1]})
-    assert raised.value.field is field and str(raised.value).startswith(f"{name}: ")
+    assert raised.value.setting is field and raised.value.field == name and str(raised.value).startswith(f"{name}: ")
 
     args = cli.build_parser().parse_args(["predict", field.flag, BAD[name][0], "--out", "x"])
     with pytest.raises(cli.UsageError) as cli_error:

@@ -2,13 +2,12 @@
 prosthesis, paralysis, one leg's segment or joint, body scaling, and bad input."""
 
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from optigait.tests.commands import in_process
 
 from optigait.model import Model, ParameterError, load_parameters
 from optigait.model.gait2d import ModelOptions
@@ -200,12 +199,10 @@ def test_the_shipped_examples_load(example):
     ("segments.foot_r.mass=0kg", "must be > 0"),
     ("devices.brace.damping=1Nms/rad", "devices.brace.joint"),
 ])
-def test_cli_bad_interventions_are_one_line_exit_2_and_write_nothing(tmp_path, entry, words):
+def test_cli_bad_interventions_are_one_line_exit_2_and_write_nothing(tmp_path, entry, words, capsys, monkeypatch):
     out = tmp_path / "out"
-    r = subprocess.run(
-        [sys.executable, "-m", "optigait", "model", "--no-isometric", "--set", entry, "--out", str(out)],
-        capture_output=True, text=True, env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")),
-    )
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    r = in_process(capsys, "model", "--no-isometric", "--set", entry, "--out", out)
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1, r.stderr
     assert entry.split("=")[0] in lines[0] and words in lines[0], lines[0]
@@ -213,12 +210,10 @@ def test_cli_bad_interventions_are_one_line_exit_2_and_write_nothing(tmp_path, e
 
 
 @pytest.mark.parametrize("command", ["predict", "track"])
-def test_cli_refuses_a_one_sided_device_for_a_half_cycle_solve(tmp_path, command):
+def test_cli_refuses_a_one_sided_device_for_a_half_cycle_solve(tmp_path, command, capsys, monkeypatch):
     out = tmp_path / "p"
-    r = subprocess.run(
-        [sys.executable, "-m", "optigait", command, "--cycle", "half", "--variant", str(EXAMPLES / "afo-right.toml"), "--out", str(out)],
-        capture_output=True, text=True, env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")),
-    )
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    r = in_process(capsys, command, "--cycle", "half", "--variant", EXAMPLES / "afo-right.toml", "--out", out)
     assert r.returncode == 2 and "--cycle: half" in r.stderr and "devices.afo_r" in r.stderr and "legs differ" in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not out.exists() and not (tmp_path / "cache").exists()
 

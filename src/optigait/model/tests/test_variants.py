@@ -1,12 +1,11 @@
 """Model variants: an override changes exactly the named number, and what depends on it."""
 
 import math
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+
+from optigait.tests.commands import in_process
 
 from optigait.model import Model, ParameterError, load_parameters
 from optigait.model.variants import Variant, command_line_variant, load_variant, parse_assignment
@@ -147,25 +146,21 @@ def test_bad_variant_file_entries_are_named(tmp_path):
         load_variant(path)
 
 
-def test_cli_bad_override_is_one_line_exit_2_and_writes_nothing(tmp_path):
+def test_cli_bad_override_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
     for cmd in (["predict", "--cost", "J2"], ["track"], ["model", "--no-isometric"]):
-        r = subprocess.run(
-            [sys.executable, "-m", "optigait", *cmd, "--set", "joints.knee.phi_max=0", "--out", str(out)],
-            capture_output=True, text=True, env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")),
-        )
+        r = in_process(capsys, *cmd, "--set", "joints.knee.phi_max=0", "--out", out)
         lines = r.stderr.strip().splitlines()
         assert r.returncode == 2 and len(lines) == 1 and "joints.knee.phi_max" in lines[0], r.stderr
         assert not out.exists() and not (tmp_path / "cache").exists()
 
 
-def test_one_sided_changes_are_refused_for_half_cycle_solves_but_not_for_the_model(tmp_path):
-    env = dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache"))
-    r = subprocess.run([sys.executable, "-m", "optigait", "predict", "--cycle", "half", "--set", "muscles.vasti_r.f_max=x0.5",
-                        "--out", str(tmp_path / "p")], capture_output=True, text=True, env=env)
+def test_one_sided_changes_are_refused_for_half_cycle_solves_but_not_for_the_model(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    r = in_process(capsys, "predict", "--cycle", "half", "--set", "muscles.vasti_r.f_max=x0.5", "--out", tmp_path / "p")
     assert r.returncode == 2 and "muscles.vasti_r.f_max" in r.stderr and "legs differ" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert r.stderr.startswith("optigait predict: error: --cycle: half: "), r.stderr
     assert not (tmp_path / "p").exists() and not (tmp_path / "cache").exists()
-    r = subprocess.run([sys.executable, "-m", "optigait", "model", "--no-isometric", "--set", "muscles.vasti_r.f_max=x0.5",
-                        "--out", str(tmp_path / "m")], capture_output=True, text=True, env=env)
+    r = in_process(capsys, "model", "--no-isometric", "--set", "muscles.vasti_r.f_max=x0.5", "--out", tmp_path / "m")
     assert r.returncode == 0 and (tmp_path / "m" / "standing.png").is_file()

@@ -19,6 +19,7 @@ from optigait.study.config import StudyConfigError, config_from_dict
 from optigait.study import runner
 from optigait.study.runner import prepare_folder
 from optigait.study.tests.commands import SETTINGS, SHARED, SMALL, rows, seed, study
+from optigait.tests.commands import in_process
 
 # p = 0.5 does not converge within the iteration limit
 FAILING = SETTINGS + 'costs = ["J2", "sqrt"]\nguesses = ["tracking"]\n[[custom]]\nname = "sqrt"\np = 0.5\n'
@@ -166,11 +167,11 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, seeds):
         ('cycle = "quarter"\n', "cycle: unknown cycle 'quarter' (allowed: auto, half, full)"),
     ],
 )
-def test_bad_study_files(tmp_path, text, words):
+def test_bad_study_files(tmp_path, text, words, capsys):
     cfg = tmp_path / "s.toml"
     cfg.write_text(text)
     out = tmp_path / "out"
-    r = study("--config", str(cfg), "--out", str(out))
+    r = in_process(capsys, "study", "--config", cfg, "--out", out)
     assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not out.exists()
 
