@@ -278,38 +278,51 @@ def predict(
         model, costs, s, pipeline.guess_from_solution(start, s, model), progress=progress, label=f"{costs[0].name} ",
         guess_description=description, max_vertical_grf_bw=max_grf,
     )
+    guess_data = start.meta.get("tracked_data") or start.meta.get("guess_data")
+    if guess_data and "mean" in guess_data:  # a user's data behind the guess: the figures show them
+        sol.meta["guess_data"] = guess_data
     return Solution.of(pipeline.describe(model, sol, chosen), model, base)
 
 
 def track(
     *, data: Iterable[str | Path] | None = None, map: str | Path | None = None, cycle_duration: float | None = None,
-    speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None,
+    cycle_start: float | None = None, speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None,
     params: str | Path | None = None, cycle: str | None = None, progress: TextIO | None = None, **settings,
 ) -> Solution:
     """Track Winter's normative data (default: at its speed and cycle time), or your own
     (``data``: .mot/.sto/.csv files sharing one time column; ``map``: the TOML that maps
-    their columns to the model's signals)."""
+    their columns to the model's signals; ``cycle_start``: the time of right heel strike).
+    Data the model cannot be (an angle beyond its joint range, e.g. a sign flip) are refused."""
     from . import pipeline
 
     model, chosen = model_of(params, variant, set)
     s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
     _cycle(model, s, chosen)
-    if data is None and (map is not None or cycle_duration is not None):
-        raise InputError("map" if map is not None else "cycle_duration", "only with data")
-    gait_data = _gait_data(data, model, map, cycle_duration, speed) if data is not None else None
+    if data is None and (map is not None or cycle_duration is not None or cycle_start is not None):
+        raise InputError("map" if map is not None else "cycle_duration" if cycle_duration is not None else "cycle_start", "only with data")
+    gait_data = _gait_data(data, model, map, cycle_duration, speed, cycle_start) if data is not None else None
     sol = pipeline.track(model, s, speed=speed, progress=progress, data=gait_data)
     return Solution.of(pipeline.describe(model, sol, chosen), model)
 
 
-def _gait_data(files, model, map_file, cycle_duration, speed):
+def _gait_data(files, model, map_file, cycle_duration, speed, cycle_start):
     from .problem.data_files import read_gait_data
-    from .problem.gait_data import GaitDataError
+    from .problem.gait_data import GaitDataError, out_of_range
 
     files = [files] if isinstance(files, (str, Path)) else list(files)
     try:
-        return read_gait_data(files, model.params.body_weight, map_file, cycle_duration, speed)
+        data = read_gait_data(files, model.params.body_weight, map_file, cycle_duration, speed, cycle_start)
     except GaitDataError as exc:
-        raise InputError("data", str(exc)) from None
+        raise InputError("cycle_start" if str(exc).startswith("cycle start:") else "data", str(exc)) from None
+
+    def joint_range(signal: str) -> tuple[float, float]:
+        j = model.params.joint(signal)
+        return j.phi_min, j.phi_max
+
+    problem = out_of_range(data, joint_range)
+    if problem:
+        raise InputError("data", problem)
+    return data
 
 
 def load(folder: str | Path) -> Solution:

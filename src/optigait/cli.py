@@ -141,6 +141,11 @@ def _finish(sol, out: Path, args: argparse.Namespace) -> int:
     listed = ", figures/" if not args.no_figures else ""
     listed += ", comparison.csv" + ("/.png/.pdf" if not args.no_figures else "") if sol.baseline is not None else ""
     print(f"results in {out}/ (trajectory.csv, solution.json{listed})", file=stream)
+    fit = sol.metrics.get("tracking_fit")
+    if fit:
+        from .analysis.tracking import fit_words
+
+        print(fit_words(fit), file=stream)
     if sol.baseline is not None:
         print("\n".join([f"compared with the baseline {args.baseline} (comparison.csv):", *sol.comparison_lines()]), file=stream)
     if args.json:
@@ -214,7 +219,9 @@ def cmd_track(args: argparse.Namespace) -> int:
     inputs = _solve_inputs(args)
     if "speed" not in args.given:
         inputs["speed"] = None  # Winter's (or the data's) speed and cycle time
-    sol = _api_call(api.track, data=args.data, map=args.map, cycle_duration=args.cycle_duration, given=args.given, **inputs)
+    sol = _api_call(
+        api.track, data=args.data, map=args.map, cycle_duration=args.cycle_duration, cycle_start=args.cycle_start, given=args.given, **inputs,
+    )
     return _finish(sol, out, args)
 
 
@@ -452,8 +459,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("track", help="track Winter's normative walking data, or your own (--data)")
     p.add_argument("--data", nargs="+", metavar="FILE", help="gait data to track instead of Winter's: OpenSim .mot/.sto or CSV, one time column")
-    p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed")
+    p.add_argument("--map", metavar="TOML", help="[map] file column -> our signal, [data] angles, cycle_duration, speed, cycle_start")
     p.add_argument("--cycle-duration", type=float, help="gait cycle duration [s] (default: the time the data span)")
+    p.add_argument("--cycle-start", type=float, help="time of right heel strike, where the cycle starts [s] "
+                   "(default: where the right vertical GRF rises, if the data have it, else the first row)")
     _add_solve_options(p, out_default=None, defaults={"speed": "Winter's speed and cycle time; with --speed the duration is free"})
     p.set_defaults(func=cmd_track)
 

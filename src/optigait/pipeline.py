@@ -243,10 +243,23 @@ def describe(model: Model, sol: Solution, variant) -> Solution:
     """What every saved solution records beside the solver's numbers and its verdict: its gait
     metrics and the variant (``model.variants.Variant``) it was solved for."""
     from .analysis.metrics import metrics_or_error
+    from .analysis.tracking import tracking_fit
 
     sol.meta["metrics"] = metrics_or_error(model, sol)
+    tracked = tracked_data(sol)
+    if tracked is not None and "error" not in sol.meta["metrics"]:
+        sol.meta["metrics"]["tracking_fit"] = tracking_fit(model, sol, tracked)
     sol.meta["variant"] = variant.to_dict()
     return sol
+
+
+def tracked_data(sol: Solution) -> GaitData | None:
+    """The data a tracking solution tracked: the user's, as its folder records them, or
+    Winter's (None for a prediction)."""
+    if sol.meta.get("kind") != "track":
+        return None
+    record = sol.meta.get("tracked_data")
+    return GaitData.from_record(record) if record and "mean" in record else winter_data()
 
 
 # ---------------------------------------------------------------------- tracking
@@ -273,7 +286,14 @@ def track(
     model: Model, settings: Settings, speed: float | None = None, progress: TextIO | None = sys.stderr, data: GaitData | None = None
 ) -> Solution:
     """Track ``data`` (default: Winter's), starting from the data's mean kinematics; on more
-    than COARSE_TRACKING_INTERVALS intervals, from the tracking solution on that many."""
+    than COARSE_TRACKING_INTERVALS intervals, from the tracking solution on that many. The
+    solution records the user's data it tracked (``tracked_data``; Winter's by name only)."""
+    sol = _track(model, settings, speed, progress, data)
+    sol.meta["tracked_data"] = data.record() if data is not None else {"source": winter_data().source}
+    return sol
+
+
+def _track(model: Model, settings: Settings, speed: float | None, progress: TextIO | None, data: GaitData | None) -> Solution:
     w = data if data is not None else winter_data()
     s = tracking_settings(settings, speed, w)
     cost = tracking_cost(w, s.tracking_effort_weight)

@@ -1,5 +1,6 @@
-"""Gait figures: joint angles and GRF against Winter's mean +- SD, activations, stick figures.
-Each function takes several labelled solutions so the study can overlay costs."""
+"""Gait figures: joint angles and GRF against a reference mean +- SD (the data a solution
+tracked, the data its guess tracked, or else Winter's), activations, stick figures. Each
+function takes several labelled solutions so the study can overlay costs."""
 
 from __future__ import annotations
 
@@ -9,7 +10,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..analysis.metrics import gait_metrics
+from ..analysis.tracking import fit_words
 from ..model import Model
+from ..problem.gait_data import GaitData
 from ..problem.winter import winter_data
 from ..results import Solution
 from .stick import draw_pose
@@ -22,13 +25,25 @@ def _percent(full: Solution) -> np.ndarray:
     return 100.0 * (full.time - full.time[0]) / (full.time[-1] - full.time[0])
 
 
-def _winter_band(ax, name: str, scale: float) -> None:
-    w = winter_data()
+def reference_of(sol: Solution) -> tuple[GaitData, str]:
+    """The band a solution's figures show: the user's data it tracked, the user's data its guess
+    tracked, or Winter's; and its label."""
+    tracked = sol.meta.get("tracked_data") if sol.meta.get("kind") == "track" else None
+    for record, what in ((tracked, "tracked data"), (sol.meta.get("guess_data"), "guess data")):
+        if record and "mean" in record:
+            return GaitData.from_record(record), f"{what} ({record.get('source', '')}) mean ± SD"
+    return winter_data(), "Winter mean ± SD"
+
+
+def _band(ax, reference: tuple[GaitData, str], name: str, scale: float) -> None:
+    data, label = reference
+    if name not in data.mean:  # e.g. the user's data have no GRF
+        return
     pct = np.linspace(0, 100, 101)
-    mean = scale * w.at(name, pct)
-    sd = abs(scale) * w.at(name, pct, sd=True)
-    ax.fill_between(pct, mean - sd, mean + sd, color="0.85", label="Winter mean ± SD")
-    ax.plot(pct, mean, color="0.5", lw=1)
+    mean = scale * data.at(name, pct)
+    sd = abs(scale) * data.at(name, pct, sd=True)
+    ax.fill_between(pct, mean - sd, mean + sd, color="0.85", label=label)
+    ax.plot(pct, mean, color="0.5", lw=1, gid=f"reference-{name}")
 
 
 def _left_at_right_phase(full: Solution, right_column: str) -> tuple[np.ndarray, np.ndarray]:
@@ -49,18 +64,20 @@ def _plot_legs(ax, model: Model, solutions: dict[str, Solution], col: str, scale
             ax.plot(x, scale * y, ls="--", color=line.get_color(), label=f"{name}, left leg (half a cycle later)")
 
 
-def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str = "") -> Figure:
+def angles_grf_figure(model: Model, solutions: dict[str, Solution], title: str = "", reference: tuple[GaitData, str] | None = None) -> Figure:
+    """``reference``: the band, (data, label); default: the first solution's (``reference_of``)."""
     fig = Figure(figsize=(11, 8), layout="constrained")
     axes = fig.subplots(3, 2)
     bw = model.params.body_weight
+    reference = reference or (reference_of(next(iter(solutions.values()))) if solutions else (winter_data(), "Winter mean ± SD"))
     for row, (col, wname, label, sign) in enumerate(ANGLES):
         ax = axes[row, 0]
-        _winter_band(ax, f"{wname}_r", sign * 180.0 / np.pi)
+        _band(ax, reference, f"{wname}_r", sign * 180.0 / np.pi)
         _plot_legs(ax, model, solutions, col, sign * 180.0 / np.pi)
         ax.set_ylabel(label)
     for row, (col, wname, label) in enumerate(GRFS):
         ax = axes[row, 1]
-        _winter_band(ax, f"{wname}_r", 1.0)
+        _band(ax, reference, f"{wname}_r", 1.0)
         _plot_legs(ax, model, solutions, col, 1.0 / bw)
         ax.set_ylabel(label)
     _status_panel(axes[2, 1], model, solutions)
@@ -97,6 +114,9 @@ def _status_panel(ax, model: Model, solutions: dict[str, Solution]) -> None:
             f"  stance knee flexion {g.peak_stance_knee_flexion_deg:.1f} deg; trunk lean {g.trunk_lean_mean_deg:.1f} deg "
             f"(range {g.trunk_lean_range_deg:.1f})"
         )
+        fit = (m.get("metrics") or {}).get("tracking_fit")
+        if fit:
+            lines.append("  " + fit_words(fit))
         if sol.cycle == "full":
             r, l = g.per_side["r"], g.per_side["l"]
             lines.append(

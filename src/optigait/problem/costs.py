@@ -166,6 +166,7 @@ def simulated_signals(model: Model, x):
     for side in ("r", "l"):
         out += [x[model.state_index(f"{j}_{side}")] for j in ANGLE_SIGNALS]
         out += [grf[model.grf_index(f"{g}_{side}")] for g in GRF_SIGNALS]
+    out.append(x[model.state_index("trunk_angle")])
     return ca.vertcat(*out)
 
 

@@ -3,15 +3,19 @@
 Columns are found by our names (``hip_r``, ..., ``grf_y_l``, ``trunk_x``), by OpenSim's
 coordinate paths (``/jointset/hip_r/hip_r/value``), by the column names of optigait's own
 ``grf.mot`` (``ground_force_vx``, ``1_ground_force_vy``, ...), or through a ``[map]`` table of
-a TOML file: ``hip_flexion_r = "hip_r"``, ``knee_angle_r = "-knee_r"`` (a leading minus flips
-the sign: OpenSim's usual knee angle is positive in flexion, ours negative). SD columns are
-``<signal>_sd`` after mapping, in the signal's unit.
+a TOML file: ``hip_flexion_r = "hip_r"``, ``knee_angle_r = "knee_r"`` (a leading minus flips
+the sign, e.g. ``knee_angle_r = "-knee_r"`` for a model whose knee flexion is positive, as
+Rajagopal 2015's; the gait2392 family's is negative, as ours). ``trunk_angle`` (optional, + backward
+lean) may be given whole or as the sum of the columns mapped to it, e.g. ``pelvis_tilt`` and
+``lumbar_extension``. SD columns are ``<signal>_sd`` after mapping, in the signal's unit.
 
 Units: angles in degrees or radians as the .mot/.sto header says (``inDegrees``); CSV angles
 in radians unless the TOML's ``[data] angles = "deg"``. Ground reaction forces in N, divided by
-the model's body weight. The cycle starts at the first row (right heel strike) and lasts
-``cycle_duration`` (s; default: the time the data span); the speed comes from ``trunk_x`` over
-that cycle unless given.
+the model's body weight. The cycle starts at right heel strike: ``cycle_start`` (s) where given,
+else where the right vertical GRF first rises through HEEL_STRIKE_BW (if the files have it and
+the first row is not in stance already), else at the first row; it lasts ``cycle_duration`` (s;
+default: the time the data span). A cycle that runs past the last row continues from the first
+(the files hold one cycle). The speed comes from ``trunk_x`` over a cycle unless given.
 """
 
 from __future__ import annotations
@@ -23,12 +27,14 @@ from pathlib import Path
 import numpy as np
 
 from ..settings import FIELD
-from .gait_data import OPTIONAL, REQUIRED, GaitData, GaitDataError
+from .gait_data import ANGLES, GRFS, OPTIONAL, REQUIRED, TRUNK, GaitData, GaitDataError
 
 DEFAULT_SD = {"angle": np.radians(5.0), "grf": 0.05}  # rad, body weights: Winter's typical SDs
 OWN_GRF_COLUMNS = {"ground_force_vx": "grf_x_r", "ground_force_vy": "grf_y_r", "1_ground_force_vx": "grf_x_l", "1_ground_force_vy": "grf_y_l"}
 ANGLE_UNITS = ("deg", "rad")
 MIN_SAMPLES = 10  # per gait cycle: fewer cannot describe a gait
+HEEL_STRIKE_BW = 0.02  # right heel strike: the vertical GRF rises through 2 % BW (as the gait metrics' stance)
+DATA_KEYS = ("angles", "cycle_duration", "speed", "cycle_start")
 
 
 def _read_table(path: Path, csv_degrees: bool) -> tuple[list[str], np.ndarray, bool]:
@@ -86,17 +92,19 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
     mapping, opts = doc.get("map", {}), doc.get("data", {})
     if not all(isinstance(v, str) for v in mapping.values()):
         raise GaitDataError(f"{path}: [map] values must be our signal names as strings, e.g. hip_flexion_r = \"hip_r\"")
-    unknown = set(opts) - {"angles", "cycle_duration", "speed"}
+    unknown = set(opts) - set(DATA_KEYS)
     if unknown:
-        raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: angles, cycle_duration, speed)")
+        raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: {', '.join(DATA_KEYS)})")
     if opts.get("angles", "rad") not in ANGLE_UNITS:
         raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}, got {opts['angles']!r}")
     return mapping, opts
 
 
-def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, opts: dict) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The shared time column and our signals (rad, body weights, m) from every file."""
+def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, opts: dict) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str]]:
+    """The shared time column, our signals (rad, body weights, m) from every file, and the
+    column(s) each signal came from (a leading "-": negated)."""
     columns: dict[str, np.ndarray] = {}
+    origin: dict[str, str] = {}
     time = None
     for f in files:
         labels, data, degrees = _read_table(Path(f), opts.get("angles") == "deg")
@@ -113,10 +121,30 @@ def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, op
             name, sign = _our_name(label, mapping)
             stem = name[:-3] if name.endswith("_sd") else name
             if stem in REQUIRED + OPTIONAL + ("trunk_x",):
-                scale = np.pi / 180.0 if degrees and stem in REQUIRED else 1.0
-                scale /= body_weight if stem in OPTIONAL else 1.0
-                columns[name] = data[:, i] * scale * (1.0 if name.endswith("_sd") else sign)
-    return time, columns
+                scale = np.pi / 180.0 if degrees and stem in ANGLES else 1.0
+                scale /= body_weight if stem in GRFS else 1.0
+                values = data[:, i] * scale * (1.0 if name.endswith("_sd") else sign)
+                written = ("-" if sign < 0 else "") + label
+                if name == TRUNK and name in columns:  # its parts: pelvis tilt + lumbar extension
+                    columns[name] = columns[name] + values
+                    origin[name] += f" + {written}"
+                else:
+                    columns[name] = values
+                    origin[name] = written
+    return time, columns, origin
+
+
+def _cycle_start(time: np.ndarray, columns: dict, given: float | None) -> float:
+    if given is not None:
+        return float(given)
+    y = columns.get("grf_y_r")
+    if y is None or y[0] > HEEL_STRIKE_BW:
+        return float(time[0])
+    rising = np.flatnonzero((y[:-1] <= HEEL_STRIKE_BW) & (y[1:] > HEEL_STRIKE_BW))
+    if rising.size == 0:
+        return float(time[0])
+    k = int(rising[0])
+    return float(np.interp(HEEL_STRIKE_BW, [y[k], y[k + 1]], [time[k], time[k + 1]]))
 
 
 def read_gait_data(
@@ -125,11 +153,12 @@ def read_gait_data(
     map_file: str | Path | None = None,
     cycle_duration: float | None = None,
     speed: float | None = None,
+    cycle_start: float | None = None,
 ) -> GaitData:
     """Read one or more files sharing one time column (e.g. kinematics.mot and grf.mot).
-    ``cycle_duration`` and ``speed`` override the TOML's ``[data]`` and the data."""
+    ``cycle_duration``, ``speed`` and ``cycle_start`` override the TOML's ``[data]`` and the data."""
     mapping, opts = _options(map_file)
-    time, columns = _read_columns(files, body_weight, mapping, opts)
+    time, columns, origin = _read_columns(files, body_weight, mapping, opts)
     where = ", ".join(str(f) for f in files)
     missing = [s for s in REQUIRED if s not in columns]
     if missing:
@@ -138,13 +167,21 @@ def read_gait_data(
     duration = cycle_duration if cycle_duration is not None else opts.get("cycle_duration", span)
     if not (isinstance(duration, (int, float)) and duration > 0):
         raise GaitDataError(f"cycle duration: must be a number > 0 s, got {duration!r}")
-    inside = time < time[0] + duration - 1e-9  # the sample at 100 % is the next cycle's 0 %
+    start = _cycle_start(time, columns, cycle_start if cycle_start is not None else opts.get("cycle_start"))
+    if not (time[0] - 1e-9 <= start <= time[-1]):
+        raise GaitDataError(f"cycle start: {start:g} s is outside the data ({time[0]:g} to {time[-1]:g} s)")
+    if start + duration <= time[-1] + 1e-9:
+        inside = (time >= start - 1e-9) & (time < start + duration - 1e-9)  # the sample at 100 % is the next cycle's 0 %
+    else:  # past the last row: the files hold one cycle, which goes on from their first row
+        inside = time < time[0] + duration - 1e-9
     if span < duration - 1e-9 or np.count_nonzero(inside) < MIN_SAMPLES:
         raise GaitDataError(
             f"{where}: fewer than one gait cycle ({span:g} s and {np.count_nonzero(inside)} samples; "
             f"a cycle is {duration:g} s with at least {MIN_SAMPLES} samples)"
         )
-    percent = 100.0 * (time[inside] - time[0]) / duration
+    phase = np.mod(time[inside] - start + 1e-9, duration) - 1e-9
+    order = np.argsort(phase, kind="stable")
+    percent = 100.0 * phase[order] / duration
     speed = speed if speed is not None else opts.get("speed")
     if speed is None:
         if "trunk_x" not in columns:
@@ -156,9 +193,11 @@ def read_gait_data(
     mean, sd = {}, {}
     for s in REQUIRED + OPTIONAL:
         if s in columns:
-            mean[s] = columns[s][inside]
-            default = DEFAULT_SD["angle" if s in REQUIRED else "grf"]
-            sd[s] = columns[f"{s}_sd"][inside] if f"{s}_sd" in columns else np.full(len(percent), default)
+            mean[s] = columns[s][inside][order]
+            default = DEFAULT_SD["angle" if s in ANGLES else "grf"]
+            sd[s] = columns[f"{s}_sd"][inside][order] if f"{s}_sd" in columns else np.full(len(percent), default)
             if np.any(sd[s] <= 0):
                 raise GaitDataError(f"{where}: column {s}_sd: SDs must be > 0")
-    return GaitData(percent, mean, sd, float(duration), float(speed), source=where)
+    start_words = f" from {start:g} s" if start != time[0] else ""
+    return GaitData(percent, mean, sd, float(duration), float(speed), source=where + start_words,
+                    columns={s: origin[s] for s in mean})

@@ -3,12 +3,13 @@ percent-of-cycle samples, with its cycle duration and speed. Winter's data (wint
 ``read_gait_data`` makes one from a user's files.
 
 Signals, in our units and signs: ``hip_r, knee_r, ankle_r, hip_l, knee_l, ankle_l`` [rad]
-(required), ``grf_x_r, grf_y_r, grf_x_l, grf_y_l`` [body weights] (optional).
+(required), ``grf_x_r, grf_y_r, grf_x_l, grf_y_l`` [body weights] and ``trunk_angle`` [rad,
++ backward lean, the model's own coordinate] (optional).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -18,9 +19,12 @@ ANGLE_SIGNALS = ("hip", "knee", "ankle")
 GRF_SIGNALS = ("grf_x", "grf_y")
 SIDES = ("r", "l")
 REQUIRED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS)
-OPTIONAL = tuple(f"{s}_{side}" for side in SIDES for s in GRF_SIGNALS)
+TRUNK = "trunk_angle"
+GRFS = tuple(f"{s}_{side}" for side in SIDES for s in GRF_SIGNALS)
+OPTIONAL = GRFS + (TRUNK,)
+ANGLES = REQUIRED + (TRUNK,)  # the signals in rad (the others in body weights)
 # the order of the tracked signals (and of costs.simulated_signals)
-TRACKED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS + GRF_SIGNALS)
+TRACKED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS + GRF_SIGNALS) + (TRUNK,)
 
 
 class GaitDataError(InputError):
@@ -35,6 +39,24 @@ class GaitData:
     cycle_duration: float  # s, full gait cycle
     speed: float  # m/s
     source: str = ""
+    columns: dict[str, str] = field(default_factory=dict)  # signal -> the file's column(s) it came from, as mapped
+
+    def record(self) -> dict:
+        """The data as solution.json keeps them (plain lists), so that a result folder shows and
+        scores what it tracked without the files."""
+        return {
+            "source": self.source, "cycle_duration_s": self.cycle_duration, "speed_m_s": self.speed, "columns": dict(self.columns),
+            "percent": self.percent.tolist(), "mean": {k: v.tolist() for k, v in self.mean.items()},
+            "sd": {k: v.tolist() for k, v in self.sd.items()}, "units": {k: "rad" if k in ANGLES else "BW" for k in self.mean},
+        }
+
+    @classmethod
+    def from_record(cls, record: dict) -> "GaitData":
+        return cls(
+            np.asarray(record["percent"], dtype=float), {k: np.asarray(v, dtype=float) for k, v in record["mean"].items()},
+            {k: np.asarray(v, dtype=float) for k, v in record["sd"].items()}, float(record["cycle_duration_s"]),
+            float(record["speed_m_s"]), record.get("source", ""), dict(record.get("columns", {})),
+        )
 
     @property
     def signals(self) -> tuple[str, ...]:
@@ -47,3 +69,28 @@ class GaitData:
         xp = np.concatenate([self.percent, [100.0]])
         fp = np.concatenate([table[name], table[name][:1]])
         return np.interp(np.mod(np.asarray(percent, dtype=float), 100.0), xp, fp)
+
+
+# Data the model cannot be: more than RANGE_SHARE of the samples of an angle more than
+# RANGE_MARGIN beyond the model's passive range. The margin is the largest deviation a normal
+# recording shows at a limit (a knee measured 2-5 deg hyperextended at heel strike, marker and
+# soft-tissue error of a few degrees); a sign flip puts most of the cycle tens of degrees out.
+RANGE_MARGIN = np.radians(10.0)
+RANGE_SHARE = 0.1
+
+
+def out_of_range(data: GaitData, joint_range) -> str | None:
+    """The first angle signal the model cannot follow, in words, else None. ``joint_range``:
+    signal (hip_r, ...) -> (phi_min, phi_max) [rad] of the model in use."""
+    for signal in REQUIRED:
+        lo, hi = joint_range(signal)
+        values = data.mean[signal]
+        above, below = values > hi + RANGE_MARGIN, values < lo - RANGE_MARGIN
+        for beyond, limit, word, worst in ((above, hi, "extension" if signal.startswith("knee") else "upper", values.max()),
+                                           (below, lo, "flexion" if signal.startswith("knee") else "lower", values.min())):
+            if np.count_nonzero(beyond) > RANGE_SHARE * values.size:
+                column = data.columns.get(signal, signal)
+                hint = "a sign flip in the [map]?" if np.count_nonzero(beyond) > 0.5 * values.size else "data of another joint convention?"
+                return (f"{column}: {np.count_nonzero(beyond)} of {values.size} samples beyond the model's {np.degrees(limit):.0f}° "
+                        f"{word} limit of {signal} by more than {np.degrees(RANGE_MARGIN):.0f}°, up to {np.degrees(worst):.0f}°: {hint}")
+    return None

@@ -23,7 +23,9 @@ def test_exported_gait_tracked_from_mot_files_recovers_its_joint_angles(tmp_path
     out = tmp_path / "again"
     # a small effort weight: the check is on the files, and a tracking problem that trades the
     # fit for effort (the default weight, chosen for the guess of predictions) would blur it
-    r = run("track", "--data", str(src / "kinematics.mot"), str(src / "grf.mot"), "--nodes", str(NODES),
+    # --cycle-start 0: the solution's own cycle (its right foot lands a few per cent after its
+    # t = 0, where the GRF rises and where the data's cycle would otherwise start)
+    r = run("track", "--data", str(src / "kinematics.mot"), str(src / "grf.mot"), "--nodes", str(NODES), "--cycle-start", "0",
             "--tracking-effort-weight", str(ROUND_TRIP_EFFORT_WEIGHT), "--out", str(out), "--quiet", "--no-figures", "--json")
     assert r.returncode == 0, r.stderr
     meta = json.loads(r.stdout)

@@ -46,7 +46,7 @@ def test_mot_in_degrees_and_in_radians_read_the_same(tmp_path):
 
 def test_csv_with_map_sign_flip_sd_columns_and_given_cycle(tmp_path):
     cols = _cycle()
-    cols["knee_r"] = -cols["knee_r"]  # OpenSim's usual knee angle: flexion positive
+    cols["knee_r"] = -cols["knee_r"]  # a knee angle whose flexion is positive (Rajagopal 2015's)
     cols["hip_r_sd"] = np.full(N + 1, np.radians(3.0))  # 3 deg in the file
     labels = ["time", "pelvis_tx", "hip_flexion_r", "knee_angle_r", "ankle_r", "hip_l", "knee_l", "ankle_l", "grf_y_r", "hip_flexion_r_sd"]
     rows = np.column_stack([np.degrees(v) if k in REQUIRED or k.endswith("_sd") else v for k, v in cols.items()])
