@@ -92,4 +92,7 @@ def _solve(model, cost, settings, tracking, extra):
 
 
 if __name__ == "__main__":
-    main()
+    from record import recorded
+
+    with recorded("solve"):
+        main()

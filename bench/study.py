@@ -78,4 +78,7 @@ def _same_optima(rows: list[dict]) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    from record import recorded
+
+    with recorded("study"):
+        main()

@@ -8,7 +8,7 @@ from matplotlib.figure import Figure
 
 from ..model import Model
 from ..results import Solution
-from .gait import ANGLES, GRFS, _percent, _winter_band
+from .gait import ANGLES, GRFS, _band, _percent, reference_of
 
 
 def comparison_figure(curves: list[tuple[str, Model, Solution]], title: str = "") -> Figure:
@@ -21,8 +21,9 @@ def comparison_figure(curves: list[tuple[str, Model, Solution]], title: str = ""
     styles = [{"ls": "--", "color": "0.2"}] + [{"ls": "-", "color": f"C{i}"} for i in range(len(curves) - 1)]
     # (column, axis label, Winter's signal, sign of an angle; None: a force in body weights)
     panels = [(col, label, wname, sign) for col, wname, label, sign in ANGLES] + [(col, label, wname, None) for col, wname, label in GRFS]
+    reference = reference_of(curves[0][2])  # the baseline's band: Winter's, or the data behind it
     for ax, (col, label, wname, sign) in zip(axes, panels):
-        _winter_band(ax, f"{wname}_r", 1.0 if sign is None else sign * 180.0 / np.pi)
+        _band(ax, reference, f"{wname}_r", 1.0 if sign is None else sign * 180.0 / np.pi)
         for (name, bw, f), style in zip(full, styles):
             y = f.column(col) / bw if sign is None else sign * np.degrees(f.column(col))
             ax.plot(_percent(f), y, label=name, **style)

@@ -20,29 +20,6 @@ def _files(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
 
 
-def test_predict_saves_the_folder_the_command_line_writes(solved, tmp_path):
-    sol = optigait.predict("J2", intervals=20, guess=solved["track"])
-    assert isinstance(sol, optigait.Solution) and sol.converged and sol.plausible
-    sol.save(tmp_path / "api")
-    r = subprocess.run(
-        [sys.executable, "-m", "optigait", "predict", "--cost", "J2", "--intervals", "20", "--guess", str(solved["track"]),
-         "--out", str(tmp_path / "cli"), "--quiet"], capture_output=True, text=True,
-    )
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.strip().splitlines()[-1].startswith("converged, plausible")
-    assert _files(tmp_path / "api") == _files(tmp_path / "cli")
-    api, cli = (json.loads((tmp_path / k / META_FILE).read_text()) for k in ("api", "cli"))
-    assert api["objective"] == cli["objective"] and api["metrics"] == cli["metrics"] and api["plausibility"] == cli["plausibility"]
-    assert set(api) == set(cli)
-    table = sol.to_pandas()
-    assert list(table.columns) == sol.columns() and len(table) == 21
-    figures = sol.plot()
-    assert set(figures) == {"angles_grf.png", "activations.png", "stick_figure.png"}
-    again = optigait.load(tmp_path / "cli")
-    assert again.meta["objective"] == cli["objective"] and not again.sealed
-    assert again.plausibility == cli["plausibility"] and again.model.params.digest() == cli["model"]["digest"]
-
-
 def test_a_failed_solve_is_sealed_until_unsealed(solved, tmp_path):
     sol = optigait.predict("J2", intervals=10, guess=solved["track"], max_iterations=2)
     assert not sol.converged and sol.sealed
@@ -81,12 +58,29 @@ def _python_blocks(text: str) -> list[str]:
     return re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
 
 
-def test_readme_python_blocks_run_as_written(tmp_path):
+def test_readme_python_blocks_run_as_written_and_save_what_the_command_line_writes(tmp_path):
+    """README's quick start as a user runs it (tracking included), then `optigait predict` of
+    the same question from the same cache: the same files and the same answer."""
     blocks = _python_blocks(README.read_text())
     assert blocks, "README has no ```python block"
     script = tmp_path / "readme.py"
     script.write_text("\n".join(blocks))
-    r = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
-                       env=dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache")))
+    env = dict(os.environ, OPTIGAIT_CACHE=str(tmp_path / "cache"))
+    r = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert (tmp_path / "out" / "J2" / META_FILE).is_file()
+    api_folder, cli_folder = tmp_path / "out" / "J2", tmp_path / "out" / "J2b"
+    r = subprocess.run([sys.executable, "-m", "optigait", "predict", "--cost", "J2", "--speed", "1.1", "--intervals", "20",
+                        "--out", str(cli_folder), "--quiet"], capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1].startswith("converged, plausible")
+    assert _files(api_folder) == _files(cli_folder)
+    api, cli = (json.loads((f / META_FILE).read_text()) for f in (api_folder, cli_folder))
+    assert set(api) == set(cli)
+    assert api["objective"] == cli["objective"] and api["metrics"] == cli["metrics"] and api["plausibility"] == cli["plausibility"]
+
+    again = optigait.load(cli_folder)
+    assert again.meta["objective"] == cli["objective"] and not again.sealed
+    assert again.plausibility == cli["plausibility"] and again.model.params.digest() == cli["model"]["digest"]
+    table = again.to_pandas()
+    assert list(table.columns) == again.columns() and len(table) == 21
+    assert set(again.plot()) == {"angles_grf.png", "activations.png", "stick_figure.png"}
