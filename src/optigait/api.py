@@ -399,6 +399,22 @@ def sweep(speeds, *, cost: str | Iterable[str] = "J2", out: str | Path, variant:
     return _run(cfg, out, workers, scheduler, progress, command)
 
 
+def landscape(cost: str = "J2", *, starts: int, out: str | Path, seed: int = 0, workers: int | None = None,
+              scheduler: str | None = None, progress: TextIO | None | str = "stdout", command: str | None = None, **settings) -> StudyResult:
+    """How many optima has one cost? The tracking solution, the cost from it (the paper's first
+    solve), and ``starts`` further starts (study/starts.py), grouped into distinct optima in
+    ``out``/landscape.csv and the report."""
+    from .study.config import StudyConfig, StudyConfigError
+
+    s = settings_of(**settings)
+    try:
+        cfg = StudyConfig(solve=s, first=cost, costs=(cost,), guesses=("tracking",), starts=starts, seed=seed)
+    except StudyConfigError as exc:
+        field, _, problem = str(exc).partition(": ")
+        raise InputError({"costs": "cost", "first": "cost"}.get(field, field), problem) from None
+    return _run(cfg, out, workers, scheduler, progress, command)
+
+
 def _run(cfg, out, workers, scheduler, progress, command) -> StudyResult:
     import io
     import time
@@ -451,5 +467,5 @@ def _unsolved(folder: Path, cfg) -> list[str]:
 
 
 __all__ = [
-    "InputError", "SealedSolutionError", "Solution", "StudyResult", "check", "load", "predict", "study", "sweep", "track",
+    "InputError", "SealedSolutionError", "Solution", "StudyResult", "check", "landscape", "load", "predict", "study", "sweep", "track",
 ]

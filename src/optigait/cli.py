@@ -352,6 +352,30 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return _study_done(result, "sweep")
 
 
+def cmd_landscape(args: argparse.Namespace) -> int:
+    """One cost from the paper's first guess and N further starts: its distinct optima."""
+    import csv
+
+    from . import api
+
+    folder = _out_folder(args.out)
+    settings = {f.name: getattr(args, f.name) for f in FIELDS if f.flag}
+    result = _api_call(
+        api.landscape, args.cost, starts=args.starts, seed=args.seed, out=folder, workers=args.workers, scheduler=args.scheduler,
+        command=_command_line(args), given=args.given, **settings,
+    )
+    path = folder / "landscape.csv"
+    if path.is_file():
+        with open(path, newline="") as fh:
+            optima = list(csv.DictReader(fh))
+        print(f"{args.cost}: {len(optima)} distinct optima (landscape.csv):")
+        for o in optima:
+            print(f"  {o['optimum']}: objective {float(o['objective']):.6g}, reached by {o['reached_by']}, "
+                  f"stance knee flexion {float(o['peak_stance_knee_flexion_deg']):.1f} deg, impact {float(o['impact_peak_grf_bw']):.2f} BW"
+                  + (", kept by the paper's protocol" if o["kept_by_protocol"] == "True" else ""))
+    return _study_done(result, "landscape")
+
+
 def _study_done(result, what: str) -> int:
     print(f"{what} finished in {result.wall_time_s:.0f} s; summary {result.summary}; report {result.report}")
     if result.unsolved:
@@ -477,6 +501,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_study)
 
     _add_sweep_parser(sub)
+
+    p = sub.add_parser("landscape", help="how many optima: one cost from its paper's guess and N further starts, on Dask")
+    p.add_argument("--cost", default="J2", help="cost: J1..J8 or metabolic (default %(default)s)")
+    p.add_argument("--starts", type=int, required=True, help="further starts besides the tracking guess [1], >= 1 (required)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the starts [1]: the same seed, the same starts (default %(default)s)")
+    _add_setting_options(p)
+    p.add_argument("--out", required=True, help="landscape folder: solves/, landscape.csv, summary.csv, figures/, report.html (required)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    p.set_defaults(func=cmd_landscape, given={})
 
     p = sub.add_parser("check", help="is a result folder a gait that could happen? (exit 0 plausible, 3 implausible)")
     p.add_argument("dir", help="result folder (of any optigait version that records its model parameters)")

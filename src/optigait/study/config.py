@@ -49,7 +49,7 @@ from ..settings import FIELDS, Settings, SettingsError
 from .speeds import SpeedsError, parse_speeds
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
-ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant")
+ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant", "starts", "seed")
 # keys a speed sweep does not use: every speed has its own speed, and its guess is its neighbour's solution
 NOT_WITH_SPEEDS = ("speed", "first", "guesses", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
@@ -79,6 +79,8 @@ class StudyConfig:
     variants: tuple[Variant, ...] = field(default_factory=tuple)  # besides the baseline
     speeds: tuple[float, ...] = ()  # a speed sweep when given (see speeds.py)
     base: Variant = field(default_factory=Variant)  # the study's own model ("baseline"): the packaged one unless given
+    starts: int = 0  # further starts per cost besides the protocol's guesses (starts.py, landscape.py)
+    seed: int = 0  # of those starts: the same seed gives the same starts
 
     def __post_init__(self):
         known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom}
@@ -101,6 +103,12 @@ class StudyConfig:
                 )
         if not self.speeds:
             self._check_protocol()
+        for key in ("starts", "seed"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise StudyConfigError(f"{key}: must be a whole number >= 0, got {value!r}")
+        if self.starts and self.speeds:
+            raise StudyConfigError("starts: not with speeds (a sweep follows one branch of optima)")
         try:
             choose_cycle(self.base.apply(load_parameters()), self.solve.cycle, one_sided_entries(self.base))
         except ParameterError as exc:
@@ -164,6 +172,8 @@ class StudyConfig:
         # the keys a study of the paper's protocol and the packaged model had before sweeps and
         # study-wide variants existed, so that its digest (and its resumable folders) stay
         del d["speeds"], d["base"]
+        if not self.starts:  # left out at their defaults: studies made before starts existed keep their digest
+            del d["starts"], d["seed"]
         if self.base.overrides or self.base.name != BASELINE:
             d["variant"] = self.base.to_dict()
         if self.speeds:

@@ -179,6 +179,29 @@ def _guesses(rows: list[dict]) -> list[str]:
     ]
 
 
+def _landscape_section(model: Model, folder: Path, rows: list[dict]) -> str:
+    """How many optima the starts found per cost, landscape.csv and its figure."""
+    from .landscape import landscape_figure, landscape_rows, per_cost, write_landscape
+
+    optima = landscape_rows(model, folder, rows)
+    write_landscape(folder, optima)
+    png = save_figure(landscape_figure(rows, optima), Path(folder) / "figures" / "landscape", ("png", "svg"))["png"]
+    summary = per_cost(rows, optima)
+    lines = [
+        f"{s['cost']}: {s['optima']} distinct optima among {s['usable']} converged and plausible of {s['solves']} solves; "
+        + ("the paper's two-guess protocol kept the best one" if s["protocol_kept_best"] else
+           f"the protocol kept one {s['protocol_kept_above_best_pct']:.2f} % above the best" if s["protocol_kept_above_best_pct"] is not None
+           else "the protocol kept none")
+        + f" (best: {_fmt(s['best_knee_deg'], '.1f')} deg stance knee flexion, {_fmt(s['best_impact_bw'])} BW, reached by {s['best_reached_by']})."
+        for s in summary
+    ]
+    return (
+        "<h2>How many optima? (landscape.csv)</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in lines) + "</ul>"
+        + html_parts.table(optima, report_text.LANDSCAPE_COLUMNS)
+        + html_parts.figure(png.read_bytes(), report_text.CAPTIONS["landscape"])
+    )
+
+
 def _overview_cells(rows: list[dict], variant: str) -> dict:
     """(variant, cost) -> the kept row with its agreement with the paper's knee class."""
     cells = {}
@@ -227,6 +250,7 @@ def build_report(
         f"<p>{html.escape(timing)}</p>",
         html_parts.figure(grid.read_bytes(), report_text.CAPTIONS["overview"]),
         "<h2>Compared with the paper</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in comparison(rows)) + "</ul>",
+        _landscape_section(model, folder, rows) if config.starts else "",
         "<h2>Table 1: cost functions</h2>" + html_parts.table(table1(), report_text.TABLE1_COLUMNS),
         "<h2>Table 2: stance knee flexion vs peak Vasti activation</h2>"
         + html_parts.table(t2, report_text.TABLE2_COLUMNS)

@@ -63,6 +63,18 @@ VARIANT_COLUMNS = {
     "converged_solves": "converged solves",
     "implausible_solves": "of them implausible (never kept)",
 }
+LANDSCAPE_COLUMNS = {
+    "cost": "cost",
+    "optimum": "optimum",
+    "objective": "objective",
+    "relative_to_best": "above the best (relative)",
+    "reached_by": "solves reaching it",
+    "protocol_found_it": "found by the paper's protocol",
+    "kept_by_protocol": "kept by the protocol",
+    "peak_stance_knee_flexion_deg": "peak stance knee flexion (deg)",
+    "impact_peak_grf_bw": "impact GRF peak (body weights)",
+    "foot_angle_at_contact_deg": "foot angle at contact (deg, + toe up)",
+}
 OVERRIDE_COLUMNS = {"variant": "variant", "overrides": "parameter overrides", "description": "source"}
 TABLE1_COLUMNS = {"cost": "cost", "p": "exponent p", "weights": "weight of muscle i"}
 TABLE2_COLUMNS = {
@@ -78,6 +90,8 @@ _GAIT_PANELS = (
     "reaction force (body weights) over one gait cycle from right heel strike; grey band: Winter's mean ± 1 SD"
 )
 CAPTIONS = {
+    "landscape": "Every converged and plausible solve of each cost, the paper's protocol and the further starts: its objective "
+    "above the best optimum found, against its peak stance knee flexion; ringed: the solve the paper's two-guess protocol keeps.",
     "overview": "At a glance: each cost's kept solution (converged and plausible, the lower objective of the guesses), "
     "its peak stance knee flexion and impact peak of the vertical GRF; blue: the knee class (flexed ≥ 20°, or nearly straight) "
     "is the paper's, red: it differs, grey: no converged and plausible solve.",

@@ -40,6 +40,7 @@ class Task:
     depends: tuple[str, ...]
     variant: str = BASELINE
     speed: float | None = None  # m/s, a speed sweep's task; None: the study's speed
+    start: tuple = ()  # a landscape start (starts.py): (("kind", ...), ("seed", ...)); () for the protocol's solves
 
     @property
     def key(self) -> str:
@@ -57,6 +58,10 @@ class Task:
         task = asdict(self)
         if self.speed is None:
             del task["speed"]
+        if not self.start:
+            del task["start"]
+        else:
+            task["start"] = dict(self.start)
         return task
 
     def digest(self, config: StudyConfig, model_digest: str) -> str:
@@ -83,7 +88,26 @@ def plan(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
         for g in config.guesses:
             source = TRACKING if g == TRACKING else first
             tasks.append(Task(f"{cost}-from-{g}", "predict", cost, source, (source,), variant))
+    return tasks + start_tasks(config, variant)
+
+
+def start_tasks(config: StudyConfig, variant: str = BASELINE) -> list[Task]:
+    """``config.starts`` further starts per cost (starts.py), each from the tracking solution or
+    from a solve of the protocol, and each a task like the others."""
+    from .starts import plan_kinds, seed_of
+
+    tasks = []
+    for cost in config.costs:
+        own = f"{cost}-from-{TRACKING}" if cost != config.first or TRACKING in config.guesses else f"{config.first}-from-{TRACKING}"
+        for i, (kind, other) in enumerate(plan_kinds(config.starts, config.costs, cost)):
+            source = {"perturb": TRACKING, "phase": TRACKING, "own": own, "cost": other and f"{other}-from-{TRACKING}"}[kind]
+            start = (("kind", kind), ("seed", seed_of(config.seed, cost, i)), ("source", source))
+            tasks.append(Task(start_id(cost, i), "predict", cost, source, (source,), variant, start=start))
     return tasks
+
+
+def start_id(cost: str, index: int) -> str:
+    return f"{cost}-start-{index:02d}"
 
 
 def priorities(tasks: list[Task]) -> dict[str, int]:
@@ -173,15 +197,25 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
             sol = track(model, settings, progress=None)
         else:
             guess, guess_id = _guess(Path(study), task, model)
+            start, limits, words = guess, None, ""
+            if task.start:
+                from .starts import START_LIMITS, apply_start
+
+                spec = dict(task.start)
+                start, limits = apply_start(model, guess, spec["kind"], spec["seed"]), START_LIMITS
+                words = f", start {spec['kind']} (seed {spec['seed']})"
             sol = solve_gait(
                 model,
                 [config.cost(task.cost)],
                 settings,
-                guess_from_solution(guess, settings, model),
+                guess_from_solution(start, settings, model),
                 progress=None,
                 guess_description=f"study task {guess_id}" + ("" if guess_id == task.guess else f" ({task.guess} did not converge)")
-                + guess_note(guess, solve_cycle(model, settings)),
+                + words + guess_note(guess, solve_cycle(model, settings)),
+                ipopt=limits,
             )
+            if task.start:
+                sol.meta["start"] = dict(task.start)
             sol.meta["guess_converged"] = guess.converged
             if task.speed is not None:
                 sol.meta["guess_task"] = guess_id
