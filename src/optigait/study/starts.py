@@ -28,9 +28,11 @@ from ..results import Solution
 
 KINDS = ("perturb", "phase", "cost", "own")
 # A start that runs away is stopped and counted as not converged rather than holding a worker:
-# the protocol's solves take 100-300 iterations at 50 intervals (J1 up to 430); 1000 is more
-# than twice the slowest, and 300 s of wall time more than ten times the slowest solve.
-START_LIMITS = {"max_iter": 1000, "max_wall_time": 300.0}
+# the protocol's solves take 100-300 iterations and 2-8 s at 50 intervals (J1 up to 430
+# iterations); 1000 iterations is more than twice the slowest, 60 s of wall time more than
+# seven times the slowest solve. Some perturbed starts fall into iterations of over a second
+# each (J1 at 50 intervals: 210 iterations in 302 s, 2026-12-18): the time limit stops those.
+START_LIMITS = {"max_iter": 1000, "max_wall_time": 60.0}
 ANGLE_AMPLITUDE_DEG = 5.0  # per harmonic: Winter's SDs of the joint angles are 3-7 deg
 HARMONICS = 3
 LOG_FACTOR = np.log(2.0)  # excitations and activations times a factor in [1/2, 2]

@@ -29,7 +29,7 @@ SIDE_COLUMNS = tuple(f"{m}_{side}" for m in SIDE_MEASURES for side in ("r", "l")
 COLUMNS = (
     "task", "cost", "p", "weighting", "guess", "status", "converged", "plausible", "findings", "objective", "first_pass_objective",
     "objective_relative_change", "iterations", "solve_time_s", "build_time_s", "kept", "local_minimum", *MEASURES,
-    "half_cycle_duration_s", "cycle", *SIDE_COLUMNS,
+    "half_cycle_duration_s", "cycle", "tracking_worst_signal", "tracking_worst_rms_sd", *SIDE_COLUMNS,
 )
 
 # the paper's section 4: stance knee flexion of 20 deg or more for these costs, straight-legged for the others
@@ -74,10 +74,19 @@ def read_rows(folder: Path, config: StudyConfig, variant: str = BASELINE) -> lis
             **{k: m.get(k) for k in MEASURES},
             "half_cycle_duration_s": meta.get("half_cycle_duration_s"),
             "cycle": meta.get("cycle", "half"),
+            **_fit_columns(meta),
             **_side_columns(m),
         })
     choose_kept(rows)
     return rows
+
+
+def _fit_columns(meta: dict) -> dict:
+    """The tracking solve's worst-followed signal and its RMS in SDs (metrics["tracking_fit"])."""
+    from ..analysis.tracking import worst_fit
+
+    worst = worst_fit((meta.get("metrics") or {}).get("tracking_fit") or {})
+    return {"tracking_worst_signal": worst[0] if worst else None, "tracking_worst_rms_sd": worst[1]["rms_sd"] if worst else None}
 
 
 def _side_columns(m: dict) -> dict:
