@@ -5,6 +5,7 @@ import copy
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +14,9 @@ from optigait.analysis.plausibility import LIMITS, dynamics_defects, folder_verd
 from optigait.model import Model, load_parameters
 from optigait.model.variants import apply_override, parse_assignment
 from optigait.results import load_solution
+from optigait.api import load
 from optigait.results.solution import META_FILE
+from optigait.tests.commands import in_process
 
 
 @pytest.fixture(scope="module")
@@ -128,3 +131,18 @@ def test_the_last_line_and_exit_status_say_the_verdict(solved):
     assert verdict_line(sol) == ("converged, implausible: the ground pulls: stand-in", IMPLAUSIBLE)
     sol.meta = dict(sol.meta, converged=False, status="Maximum_Iterations_Exceeded")
     assert verdict_line(sol) == ("not converged: Maximum_Iterations_Exceeded", 1)
+
+
+V090 = Path(__file__).parent / "data" / "v0.9.0-J1-10-intervals"
+
+
+def test_check_reads_a_real_folder_of_v0_9_0(capsys):
+    """Made by v0.9.0 itself (`optigait predict --cost J1 --nodes 10`; only its guess text was
+    edited, to name the cache folder without a developer's path): no plausibility record, no
+    contact.tension, its mesh under the old key "nodes"."""
+    meta = json.loads((V090 / META_FILE).read_text())
+    assert meta["versions"]["optigait"] == "0.9.0" and "plausibility" not in meta and "tension" not in meta["model"]["parameters"]["contact"]
+    r = in_process(capsys, "check", V090)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.count("ok  ") == len(LIMITS) and r.stdout.strip().endswith("plausible")
+    assert load(V090).plausible is True
