@@ -61,10 +61,11 @@ def test_report_renders_within_the_page_with_every_figure(report, tmp_path, widt
     m = _render(page, width, tmp_path / "profile")
     assert m["width"] > 0.9 * width - 40  # the window really had that width (less a scroll bar)
     assert m["outside"] == [] and m["scroll_width"] <= m["width"], m["outside"][:10]
-    assert len(m["images"]) == 4
+    assert len(m["images"]) == 5  # the overview grid first, then Figs. 1-4
+    assert m["images"][0]["caption"].startswith("At a glance")
     for img in m["images"]:
         assert img["loaded"] and img["shown_width"] > 0.5 * min(width, 1100) - 60
-        assert img["caption"].startswith("Fig. ")
+    assert all(img["caption"].startswith("Fig. ") for img in m["images"][1:])
 
 
 def _significant_digits(text: str) -> int:
