@@ -364,11 +364,11 @@ def cmd_landscape(args: argparse.Namespace) -> int:
         api.landscape, args.cost, starts=args.starts, seed=args.seed, out=folder, workers=args.workers, scheduler=args.scheduler,
         command=_command_line(args), given=args.given, **settings,
     )
-    path = folder / "landscape.csv"
+    path = folder / "optima.csv"
     if path.is_file():
         with open(path, newline="") as fh:
             optima = list(csv.DictReader(fh))
-        print(f"{args.cost}: {len(optima)} distinct optima (landscape.csv):")
+        print(f"{args.cost}: {len(optima)} distinct optima (optima.csv; every solve in landscape.csv):")
         for o in optima:
             print(f"  {o['optimum']}: objective {float(o['objective']):.6g}, reached by {o['reached_by']}, "
                   f"stance knee flexion {float(o['peak_stance_knee_flexion_deg']):.1f} deg, impact {float(o['impact_peak_grf_bw']):.2f} BW"

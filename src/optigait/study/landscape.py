@@ -28,6 +28,12 @@ ANGLE_TOLERANCE_DEG = 2.0  # about half of Winter's smallest joint-angle SD
 DURATION_TOLERANCE_S = 0.005  # 1 % of a half cycle
 PHASE_SAMPLES = 400  # over the full cycle: a shift between samples moves an angle by under 1 deg
 
+# landscape.csv: one row per solve (the tracking, the protocol's solves, every start)
+SOLVE_COLUMNS = (
+    "cost", "task", "start", "seed", "source", "status", "converged", "plausible", "objective", "optimum", "iterations", "solve_time_s",
+    "peak_stance_knee_flexion_deg", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern",
+)
+# optima.csv: one row per distinct optimum of each cost
 COLUMNS = (
     "cost", "optimum", "objective", "relative_to_best", "reached_by", "starts", "protocol_found_it", "best", "kept_by_protocol",
     "peak_stance_knee_flexion_deg", "impact_peak_grf_bw", "foot_angle_at_contact_deg", "contact_pattern", "half_cycle_duration_s",
@@ -124,13 +130,28 @@ def per_cost(rows: list[dict], landscape: list[dict]) -> list[dict]:
     return out
 
 
+def solve_rows(rows: list[dict], optima: list[dict], starts: dict[str, dict]) -> list[dict]:
+    """landscape.csv: every solve with its start (kind, seed, source; "protocol" for the
+    paper's solves) and the distinct optimum it reached (blank: not converged or implausible)."""
+    reached = {task: o["optimum"] for o in optima for task in o["starts"].split()}
+    out = []
+    for r in rows:
+        spec = starts.get(r["task"], {})
+        kind = spec.get("kind", "tracking" if r["cost"] == "tracking" else "protocol")
+        out.append({**{k: r.get(k) for k in SOLVE_COLUMNS}, "start": kind, "seed": spec.get("seed"), "source": spec.get("source"),
+                    "optimum": reached.get(r["task"])})
+    return out
+
+
 def is_start(task_id: str) -> bool:
     """A landscape start's task (tasks.start_id), not one of the paper's protocol."""
     return "-start-" in task_id
 
 
-def write_landscape(folder: Path, landscape: list[dict]) -> Path:
-    return write_rows(Path(folder) / "landscape.csv", landscape, COLUMNS)
+def write_landscape(folder: Path, solves: list[dict], landscape: list[dict]) -> Path:
+    """landscape.csv (one row per solve) and optima.csv (one row per distinct optimum)."""
+    write_rows(Path(folder) / "optima.csv", landscape, COLUMNS)
+    return write_rows(Path(folder) / "landscape.csv", solves, SOLVE_COLUMNS)
 
 
 def landscape_figure(rows: list[dict], landscape: list[dict]) -> Figure:

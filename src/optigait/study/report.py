@@ -179,12 +179,14 @@ def _guesses(rows: list[dict]) -> list[str]:
     ]
 
 
-def _landscape_section(model: Model, folder: Path, rows: list[dict]) -> str:
+def _landscape_section(model: Model, folder: Path, rows: list[dict], config: StudyConfig, variant: str) -> str:
     """How many optima the starts found per cost, landscape.csv and its figure."""
-    from .landscape import landscape_figure, landscape_rows, per_cost, write_landscape
+    from .landscape import landscape_figure, landscape_rows, per_cost, solve_rows, write_landscape
+    from .tasks import plan
 
     optima = landscape_rows(model, folder, rows)
-    write_landscape(folder, optima)
+    starts = {t.id: dict(t.start) for t in plan(config, variant) if t.start}
+    write_landscape(folder, solve_rows(rows, optima, starts), optima)
     png = save_figure(landscape_figure(rows, optima), Path(folder) / "figures" / "landscape", ("png", "svg"))["png"]
     summary = per_cost(rows, optima)
     lines = [
@@ -196,7 +198,7 @@ def _landscape_section(model: Model, folder: Path, rows: list[dict]) -> str:
         for s in summary
     ]
     return (
-        "<h2>How many optima? (landscape.csv)</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in lines) + "</ul>"
+        "<h2>How many optima? (optima.csv; every solve: landscape.csv)</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in lines) + "</ul>"
         + html_parts.table(optima, report_text.LANDSCAPE_COLUMNS)
         + html_parts.figure(png.read_bytes(), report_text.CAPTIONS["landscape"])
     )
@@ -250,7 +252,7 @@ def build_report(
         f"<p>{html.escape(timing)}</p>",
         html_parts.figure(grid.read_bytes(), report_text.CAPTIONS["overview"]),
         "<h2>Compared with the paper</h2><ul>" + "".join(f"<li>{html.escape(l)}</li>" for l in comparison(rows)) + "</ul>",
-        _landscape_section(model, folder, rows) if config.starts else "",
+        _landscape_section(model, folder, rows, config, variant) if config.starts else "",
         "<h2>Table 1: cost functions</h2>" + html_parts.table(table1(), report_text.TABLE1_COLUMNS),
         "<h2>Table 2: stance knee flexion vs peak Vasti activation</h2>"
         + html_parts.table(t2, report_text.TABLE2_COLUMNS)
