@@ -467,6 +467,29 @@ def _add_sweep_parser(sub) -> None:
     p.set_defaults(func=cmd_sweep, given={}, speed=default_setting("speed"))
 
 
+def _add_result_parsers(sub) -> None:
+    """The commands that read a result folder: check, plot, animate, export, verify."""
+    p = sub.add_parser("check", help="is a result folder a gait that could happen? (exit 0 plausible, 3 implausible)")
+    p.add_argument("dir", help="result folder (of any optigait version that records its model parameters)")
+    p.set_defaults(func=cmd_check)
+
+    for name, func, text in (
+        ("plot", cmd_plot, "draw the figures of a result folder"),
+        ("animate", cmd_animate, "GIF of the stick figure"),
+        ("export", cmd_export, "export a result folder (OpenSim .mot, .osim)"),
+        ("verify", cmd_verify, "check a result by forward simulation"),
+    ):
+        p = sub.add_parser(name, help=text)
+        p.add_argument("dir", help="result folder")
+        _add_model_options(p)  # the model the result was made with
+        if name == "animate":
+            p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
+        if name == "export":
+            p.add_argument("--mot", action="store_true", help="OpenSim .mot files of kinematics and GRF")
+            p.add_argument("--osim", action="store_true", help="also the OpenSim model gait2d.osim and its ExternalLoads file")
+        p.set_defaults(func=func)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="optigait", description="Predict human gait from an optimality principle.")
     parser.add_argument("--version", action="version", version=f"optigait {__version__}")
@@ -512,25 +535,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="local workers (default: one per core)")
     p.set_defaults(func=cmd_landscape, given={})
 
-    p = sub.add_parser("check", help="is a result folder a gait that could happen? (exit 0 plausible, 3 implausible)")
-    p.add_argument("dir", help="result folder (of any optigait version that records its model parameters)")
-    p.set_defaults(func=cmd_check)
-
-    for name, func, text in (
-        ("plot", cmd_plot, "draw the figures of a result folder"),
-        ("animate", cmd_animate, "GIF of the stick figure"),
-        ("export", cmd_export, "export a result folder (OpenSim .mot, .osim)"),
-        ("verify", cmd_verify, "check a result by forward simulation"),
-    ):
-        p = sub.add_parser(name, help=text)
-        p.add_argument("dir", help="result folder")
-        _add_model_options(p)  # the model the result was made with
-        if name == "animate":
-            p.add_argument("--output", help="GIF file (default DIR/stick_figure.gif)")
-        if name == "export":
-            p.add_argument("--mot", action="store_true", help="OpenSim .mot files of kinematics and GRF")
-            p.add_argument("--osim", action="store_true", help="also the OpenSim model gait2d.osim and its ExternalLoads file")
-        p.set_defaults(func=func)
+    _add_result_parsers(sub)
     return parser
 
 
