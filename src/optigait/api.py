@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Iterable, TextIO
 
@@ -93,7 +94,22 @@ class Solution(_Saved):
             return []
         from .analysis.compare import main_lines
 
-        return main_lines(_comparison_rows(self), ("baseline", self.meta.get("variant", {}).get("name") or "prediction"))
+        note = [] if self._baseline_model is not None else [
+            "note: the baseline's model could not be rebuilt; its measures are those saved in its solution.json"]
+        return note + main_lines(self._comparison_rows, ("baseline", self.meta.get("variant", {}).get("name") or "prediction"))
+
+    @cached_property
+    def _baseline_model(self):
+        """The baseline's own model, rebuilt once from its variant record (None: it cannot be)."""
+        from .analysis.compare import solution_model
+
+        return solution_model(self.baseline)
+
+    @cached_property
+    def _comparison_rows(self) -> list[dict]:
+        from .analysis.compare import comparison_rows, measures_of
+
+        return comparison_rows(measures_of(self.baseline, self._baseline_model), measures_of(self, self.model))
 
 
 def _first(plausibility: dict) -> str:
@@ -102,23 +118,16 @@ def _first(plausibility: dict) -> str:
     return first_finding(plausibility)
 
 
-def _comparison_rows(sol: Solution) -> list[dict]:
-    from .analysis.compare import comparison_rows, measures_of, solution_model
-
-    base_model = solution_model(sol.baseline)
-    return comparison_rows(measures_of(sol.baseline, base_model), measures_of(sol, sol.model))
-
-
 def _comparison_files(sol: Solution, figures: bool) -> dict:
-    from .analysis.compare import solution_model, write_comparison_csv
+    from .analysis.compare import write_comparison_csv
 
-    rows = _comparison_rows(sol)
+    rows = sol._comparison_rows
     files = {"comparison.csv": lambda p: write_comparison_csv(p, rows)}
     if figures:
         from .plots.compare import comparison_figure
 
         label = sol.meta.get("variant", {}).get("name") or "prediction"
-        fig = comparison_figure([("baseline", solution_model(sol.baseline) or sol.model, sol.baseline), (label, sol.model, sol)])
+        fig = comparison_figure([("baseline", sol._baseline_model or sol.model, sol.baseline), (label, sol.model, sol)])
         files.update({f"comparison.{ext}": lambda p: fig.savefig(p, dpi=90) for ext in ("png", "pdf")})
     return files
 

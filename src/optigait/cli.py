@@ -23,8 +23,6 @@ class UsageError(Exception):
 def _api_call(func, *args, given: dict | None = None, **kwargs):
     """A call of the public API, its InputError worded in the command line's spelling (a
     setting as it was typed, ``--nodes`` or ``--intervals``: ``given``)."""
-    from .errors import InputError
-
     try:
         return func(*args, **kwargs)
     except InputError as exc:
@@ -36,17 +34,16 @@ def _model_inputs(args: argparse.Namespace) -> dict:
     return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set}
 
 
+def _model_and_variant(args: argparse.Namespace):
+    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied,
+    and that variant."""
+    from .api import model_of
+
+    return _api_call(model_of, **_model_inputs(args))
+
+
 def _load_model(args: argparse.Namespace):
-    """The model of ``--params`` (default: packaged) with ``--variant`` and ``--set`` applied."""
-    from .api import model_of
-
-    return _api_call(model_of, **_model_inputs(args))[0]
-
-
-def _variant(args: argparse.Namespace):
-    from .api import model_of
-
-    return _api_call(model_of, **_model_inputs(args))[1]
+    return _model_and_variant(args)[0]
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -58,9 +55,8 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .plots.stick import save_standing_figure
 
     out = _out_folder(args.out)
-    model = _load_model(args)
+    model, variant = _model_and_variant(args)
     print(model.summary())
-    variant = _variant(args)
     if variant.overrides:
         print(f"variant {variant.name}: {variant.description or 'no description'} ({len(variant.overrides)} entries)")
     t0 = time.perf_counter()
