@@ -78,15 +78,19 @@ class Solution(_Saved):
 
     def save(self, folder: str | Path, figures: bool = True, extra_files: dict | None = None) -> Path:
         """solution.json, trajectory.csv, figures/ (unless ``figures`` is False) and, against a
-        baseline, comparison.csv (.png, .pdf): the folder the command line writes."""
-        files = dict(extra_files or {})
-        if figures and self.model is not None:
-            from .plots.gait import save_solution_figures
+        baseline, comparison.csv (.png, .pdf): the folder the command line writes. ``folder``
+        must be new, empty or a result folder, which it replaces (results/folders.py)."""
+        from .results.folders import writing
 
-            files["figures"] = lambda p: (p.mkdir(), save_solution_figures(self.model, self, p))
-        if self.baseline is not None:
-            files.update(_comparison_files(self, figures))
-        return _Saved.save(self, folder, extra_files=files)
+        with writing(folder, "folder"):  # checked and held before the figures are drawn
+            files = dict(extra_files or {})
+            if figures and self.model is not None:
+                from .plots.gait import save_solution_figures
+
+                files["figures"] = lambda p: (p.mkdir(), save_solution_figures(self.model, self, p))
+            if self.baseline is not None:
+                files.update(_comparison_files(self, figures))
+            return _Saved.save(self, folder, extra_files=files)
 
     def comparison_lines(self) -> list[str]:
         """The main gait measures against the baseline's, a line each ([] without a baseline)."""

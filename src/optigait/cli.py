@@ -4,7 +4,6 @@ option and what is allowed, and exit status 2; nothing is written before the inp
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import sys
 import time
@@ -60,8 +59,10 @@ def cmd_model(args: argparse.Namespace) -> int:
     from .model.statics import standing_measures, standing_posture
     from .plots.isometric import save_isometric_figure
     from .plots.stick import save_standing_figure
+    from .results.folders import MODEL_FIGURES, check_target
 
     out = _out_folder(args.out)
+    check_target(out, "out", "model")
     model, variant = _model_and_variant(args)
     print(model.summary())
     if variant.overrides:
@@ -76,11 +77,12 @@ def cmd_model(args: argparse.Namespace) -> int:
         f"vertical GRF {sm.vertical_grf_n:.2f} N = {sm.vertical_grf_bw:.5f} body weights"
     )
     out.mkdir(parents=True, exist_ok=True)
-    files = [save_standing_figure(model, st.x, out / "standing.png", grf=sm.vertical_grf_n)]
+    standing, isometric = (out / name for name in MODEL_FIGURES)
+    files = [save_standing_figure(model, st.x, standing, grf=sm.vertical_grf_n)]
     if not args.no_isometric:
         print("isometric joint moments: computing hip, knee, ankle curves ...", flush=True)
         curves = {j: isometric_curves(model, j) for j in ("hip", "knee", "ankle")}
-        files.append(save_isometric_figure(curves, out / "isometric_joint_moments.png"))
+        files.append(save_isometric_figure(curves, isometric))
     for f in files:
         print(f"wrote {f}")
     return 0 if st.converged else 1
@@ -102,38 +104,32 @@ def _settings(args: argparse.Namespace):
 
 
 def _out_folder(path: str | Path, option: str = "--out") -> Path:
-    """A folder to create or fill, checked before any work: a solve must not run for minutes
-    and then find that its result cannot be written."""
-    out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"{option}: '{out}' exists and is not a folder")
-    _creatable(out.parent, out, option)
-    return out
+    """A folder to create or fill, checked before any work (results/folders.py)."""
+    from .results.folders import unwritable
+
+    return _writable(Path(path), option, unwritable(path))
 
 
 def _out_file(path: str | Path, option: str) -> Path:
+    from .results.folders import uncreatable
+
     out = Path(path)
     if out.is_dir():
         raise UsageError(f"{option}: '{out}' is a folder, not a file")
-    _creatable(out.parent, out, option)
+    return _writable(out, option, uncreatable(out))
+
+
+def _writable(out: Path, option: str, problem: str | None) -> Path:
+    if problem:
+        raise UsageError(f"{option}: {problem}")
     return out
-
-
-def _creatable(parent: Path, target: Path, option: str) -> None:
-    existing = parent
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
-    if not existing.is_dir():
-        raise UsageError(f"{option}: cannot create '{target}': '{existing}' is a file")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise UsageError(f"{option}: cannot create '{target}': no permission to write in '{existing}'")
 
 
 def _finish(sol, out: Path, args: argparse.Namespace) -> int:
     """Save the solution (the API writes the folder), print what it is and where, and return
     the exit status of its verdict."""
     stream = sys.stderr if args.json else sys.stdout
-    sol.save(out, figures=not args.no_figures)
+    _api_call(sol.save, out, figures=not args.no_figures, given={"folder": "--out"})
     m = sol.meta
     state = "converged" if m["converged"] else "NOT CONVERGED"
     print(
@@ -217,32 +213,35 @@ def cmd_track(args: argparse.Namespace) -> int:
     """Track Winter's normative data, or the user's own with --data; the result of tracking
     Winter's data is the default guess for predictions."""
     from . import api
+    from .results.folders import writing
 
-    out = _out_folder(args.out)
     inputs = _solve_inputs(args)
     if "speed" not in args.given:
         inputs["speed"] = None  # Winter's (or the data's) speed and cycle time
-    sol = _api_call(
-        api.track, data=args.data, map=args.map, cycle_duration=args.cycle_duration, cycle_start=args.cycle_start, given=args.given, **inputs,
-    )
-    return _finish(sol, out, args)
+    with writing(_out_folder(args.out), "out") as out:  # held until the result is in place
+        sol = _api_call(
+            api.track, data=args.data, map=args.map, cycle_duration=args.cycle_duration, cycle_start=args.cycle_start, given=args.given, **inputs,
+        )
+        return _finish(sol, out, args)
 
 
 def cmd_predict(args: argparse.Namespace) -> int:
     """Predict gait from an optimality principle."""
     from . import api
     from .cache import CACHE_ENV, cache_dir
+    from .results.folders import writing
 
     out = _out_folder(args.out)
     if not args.guess:
         _out_folder(cache_dir(), f"{CACHE_ENV} (the cache of tracking solutions and compiled code)")
-    sol = _api_call(
-        api.predict, args.cost, p=args.p, weighting=args.weighting, cost_file=args.cost_file, guess=args.guess, baseline=args.baseline, max_grf=args.max_grf,
-        given=args.given, **_solve_inputs(args),
-    )
-    if sol.baseline is None and sol.meta.get("variant", {}).get("set"):
-        print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)", file=sys.stderr)
-    return _finish(sol, out, args)
+    with writing(out, "out"):  # held until the result is in place
+        sol = _api_call(
+            api.predict, args.cost, p=args.p, weighting=args.weighting, cost_file=args.cost_file, guess=args.guess, baseline=args.baseline,
+            max_grf=args.max_grf, given=args.given, **_solve_inputs(args),
+        )
+        if sol.baseline is None and sol.meta.get("variant", {}).get("set"):
+            print("no comparison with a baseline: give --baseline DIR (the unchanged model's solution of the same cost)", file=sys.stderr)
+        return _finish(sol, out, args)
 
 
 def _load_result(folder: str, model, option: str = "DIR", same_parameters: bool = True):
@@ -325,7 +324,7 @@ def cmd_study(args: argparse.Namespace) -> int:
 
     from .api import study_report
     from .study.config import config_from_dict
-    from .study.runner import STUDY_FILE
+    from .results.folders import STUDY_FILE
 
     if args.report_only:
         folder = Path(args.report_only)

@@ -17,6 +17,7 @@ import scipy
 from . import __version__
 from .analysis.plausibility import plausibility
 from .cache import cache_dir
+from .locks import FolderBusy
 from .model import Model
 from .problem.costs import Cost, CostTerm, tracking_cost
 from .problem.gait import GaitProblem, choose_cycle, half_cycles
@@ -344,5 +345,8 @@ def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = 
     if progress is not None:
         progress.write(f"no cached tracking solution: solving the tracking problem first ({folder})\n")
     sol = track(model, settings, progress=progress)
-    sol.save(folder)
+    try:
+        sol.save(folder)
+    except FolderBusy:  # another process is caching this same solution right now
+        pass
     return sol, folder

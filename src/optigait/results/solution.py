@@ -25,9 +25,8 @@ from ..atomic import atomic_folder
 from ..model import Model
 from ..model.gait2d import GRF_NAMES
 from ..problem.gait import CYCLES, half_cycles
+from .folders import META_FILE, TRAJECTORY_FILE, writing
 
-TRAJECTORY_FILE = "trajectory.csv"
-META_FILE = "solution.json"
 GRF_COLUMNS = GRF_NAMES  # the model's ground reaction rows, by name
 FORMAT_VERSION = 1
 
@@ -139,9 +138,11 @@ class Solution:
         return np.column_stack([self.time, self.states, self.controls, self.grf])
 
     def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None) -> Path:
-        """Write atomically: build in a temporary sibling folder, then rename over ``folder``.
-        ``extra_files`` maps a file name to a function writing it given its path."""
-        with atomic_folder(folder) as tmp:
+        """Write atomically: build in a temporary sibling folder, then rename over ``folder``,
+        which must be new, empty or a result folder (results/folders.py: it is replaced whole),
+        and which no other process is writing. ``extra_files`` maps a file name to a function
+        writing it given its path."""
+        with writing(folder, "folder"), atomic_folder(folder) as tmp:
             with open(tmp / TRAJECTORY_FILE, "w", newline="") as fh:
                 w = csv.writer(fh)
                 w.writerow(self.columns())
@@ -199,7 +200,7 @@ def load_solution(folder: str | Path, model: Model | None = None, same_parameter
     a solution of another variant is still a valid initial guess)."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise SolutionError(f"result folder '{folder}': not found")
+        raise SolutionError(f"'{folder}' is not a result folder (it is a file)" if folder.exists() else f"result folder '{folder}': not found")
     meta_path, traj_path = folder / META_FILE, folder / TRAJECTORY_FILE
     for p in (meta_path, traj_path):
         if not p.is_file():

@@ -14,10 +14,9 @@ from urllib.parse import urlsplit
 from ..errors import InputError
 from ..atomic import write_text
 from ..model import Model
+from ..results.folders import STUDY_FILE, check_target
 from .config import StudyConfig
 from .tasks import Task, finished_earlier, plan, priorities, run_task, variant_folder
-
-STUDY_FILE = "study.json"
 
 
 class StudyError(InputError):
@@ -32,22 +31,21 @@ def prepare_folder(folder: Path, config: StudyConfig) -> None:
 
 
 def check_folder(folder: Path, config: StudyConfig) -> dict | None:
-    """Raise StudyError unless ``folder`` is new, empty or a study folder of this configuration;
-    return the study.json record to write for a new one (None: it exists). Writes nothing."""
+    """Raise InputError (of ``out``) unless ``folder`` is new, empty or a study folder of this
+    configuration; return the study.json record to write for a new one (None: it exists).
+    Writes nothing."""
     folder = Path(folder)
-    marker = folder / STUDY_FILE
+    kind = check_target(folder, "out", "study")
     model_digest = Model().params.digest()
     record = {"config": config.to_dict(), "config_digest": config.digest(), "model_digest": model_digest}
-    if marker.is_file():
-        old = json.loads(marker.read_text())
+    if kind == "study":
+        old = json.loads((folder / STUDY_FILE).read_text())
         if old.get("config_digest") != record["config_digest"] or old.get("model_digest") != model_digest:
             raise StudyError(
                 f"study folder '{folder}' was made by a different configuration (digest {old.get('config_digest')}, "
                 f"this one {record['config_digest']}); use another folder"
             )
         return None
-    if folder.exists() and any(folder.iterdir()):
-        raise StudyError(f"study folder '{folder}' exists and is not a study folder; use an empty or new folder")
     return record
 
 

@@ -1,0 +1,173 @@
+"""Nothing of the user's is lost: every command and the API write a result only into a new or
+empty folder or one of their own kind (results/folders.py), never over the working directory,
+never while another process writes it; checked before any solve."""
+
+import threading
+
+import numpy as np
+import pytest
+
+from optigait import api
+from optigait.errors import InputError
+from optigait.locks import FolderBusy, target_lock
+from optigait.results.folders import check_target, folder_kind
+from optigait.results.tests.synthetic import half_cycle
+from optigait.tests.commands import in_process
+
+
+@pytest.fixture
+def no_solve(monkeypatch):
+    """A command that gets past its checks fails the test instead of solving."""
+
+    def started(*args, **kw):
+        raise AssertionError("work started although the output folder was refused")
+
+    for name in ("optigait.pipeline.cached_tracking", "optigait.pipeline.solve_gait", "optigait.pipeline.track",
+                 "optigait.cli._model_and_variant", "optigait.study.runner._client"):
+        monkeypatch.setattr(name, started)
+
+
+@pytest.fixture
+def users_folder(tmp_path):
+    """The brief's folder of a user: a thesis and a subfolder."""
+    docs = tmp_path / "out" / "mydocs"
+    (docs / "sub").mkdir(parents=True)
+    (docs / "thesis.txt").write_text("thesis\n")
+    return docs
+
+
+def keeps(docs) -> bool:
+    names = sorted(p.name for p in docs.parent.iterdir())
+    return names == ["mydocs"] and sorted(p.name for p in docs.iterdir()) == ["sub", "thesis.txt"] and (docs / "thesis.txt").read_text() == "thesis\n"
+
+
+def one_line(r) -> str:
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
+    return lines[0]
+
+
+@pytest.fixture
+def saved(model):
+    return half_cycle(model, {"hip_r": lambda ph: 0.3 * np.cos(2 * np.pi * ph)}, nodes=10)
+
+
+@pytest.mark.parametrize(
+    "argv, kind",
+    [
+        (["predict", "--cost", "J2", "--intervals", "15"], "an optigait result folder"),
+        (["track", "--intervals", "15"], "an optigait result folder"),
+        (["model"], "a folder of `optigait model`'s figures"),
+        (["study"], "a study folder"),
+        (["sweep", "--speeds", "1.0,1.2"], "a study folder"),
+        (["landscape", "--starts", "2"], "a study folder"),
+    ],
+)
+def test_out_onto_a_users_folder_keeps_its_files(tmp_path, monkeypatch, capsys, no_solve, users_folder, argv, kind):
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    line = one_line(in_process(capsys, *argv, "--out", users_folder))
+    assert line.startswith(f"optigait {argv[0]}: error: --out: '{users_folder}' is not empty and is not {kind}"), line
+    assert keeps(users_folder)
+
+
+def test_out_onto_another_kind_of_optigait_folder_is_refused(tmp_path, capsys, no_solve, saved):
+    study = tmp_path / "study"
+    study.mkdir()
+    (study / "study.json").write_text("{}\n")
+    line = one_line(in_process(capsys, "predict", "--guess", saved.save(tmp_path / "guess"), "--out", study))
+    assert f"--out: '{study}' is a study folder (study.json), not an optigait result folder" in line
+    assert [p.name for p in study.iterdir()] == ["study.json"]
+
+
+@pytest.mark.parametrize("where", ["working directory", "folder around it"])
+def test_out_onto_the_working_directory_is_refused_before_any_solve(tmp_path, monkeypatch, capsys, no_solve, saved, where):
+    result = saved.save(tmp_path / "J2")
+    (result / "figures").mkdir()
+    monkeypatch.chdir(result / "figures" if where == "folder around it" else result)
+    out = ".." if where == "folder around it" else "."
+    line = one_line(in_process(capsys, "predict", "--guess", result, "--out", out))
+    assert line.startswith(f"optigait predict: error: --out: '{out}' is the working directory or holds it"), line
+    assert sorted(p.name for p in result.iterdir()) == ["figures", "solution.json", "trajectory.csv"]
+
+
+@pytest.mark.parametrize("save", [lambda sol, folder: sol.save(folder), lambda sol, folder: api.Solution.of(sol, None).save(folder)])
+def test_save_onto_a_users_folder_keeps_its_files(users_folder, saved, save):
+    with pytest.raises(InputError) as err:
+        save(saved, users_folder)
+    assert err.value.field == "folder" and "is not empty and is not an optigait result folder" in err.value.problem
+    assert keeps(users_folder)
+
+
+def test_save_onto_a_file_keeps_the_file(tmp_path, saved):
+    (tmp_path / "somefile").write_text("mine\n")
+    with pytest.raises(InputError, match="folder: '.*somefile' exists and is not a folder"):
+        saved.save(tmp_path / "somefile")
+    assert [p.name for p in tmp_path.iterdir()] == ["somefile"] and (tmp_path / "somefile").read_text() == "mine\n"
+
+
+def test_a_result_folder_is_replaced_and_an_empty_one_filled(tmp_path, saved):
+    (tmp_path / "empty").mkdir()
+    assert folder_kind(saved.save(tmp_path / "empty")) == "result"
+    (tmp_path / "empty" / "figures").mkdir()  # an earlier save's figures: part of the result folder
+    saved.meta["objective"] = 1.5
+    saved.save(tmp_path / "empty")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty"]  # no temporary, no lock file left
+    assert sorted(p.name for p in (tmp_path / "empty").iterdir()) == ["solution.json", "trajectory.csv"]
+    assert '"objective": 1.5' in (tmp_path / "empty" / "solution.json").read_text()
+
+
+def test_a_study_tasks_failure_record_may_be_solved_again(tmp_path):
+    task = tmp_path / "J4-from-J2"
+    task.mkdir()
+    (task / "solution.json").write_text('{"status": "failed: RuntimeError: x", "objective": null, "task": {}, "traceback": ""}\n')
+    assert check_target(task, "folder") == "result"
+    (task / "solution.json").write_text('{"status": "mine"}\n')  # a user's own solution.json alone: not optigait's
+    assert folder_kind(task) == "other"
+
+
+def holding(target):
+    """Hold ``target``'s lock in another thread (as another process would) until released."""
+    taken, release = threading.Event(), threading.Event()
+
+    def hold():
+        with target_lock(target):
+            taken.set()
+            release.wait(10)
+
+    thread = threading.Thread(target=hold)
+    thread.start()
+    taken.wait(10)
+    return release, thread
+
+
+def test_a_second_writer_of_one_out_is_refused_and_the_first_ones_result_kept(tmp_path, capsys, no_solve, saved):
+    out = saved.save(tmp_path / "J2")
+    before = (out / "solution.json").read_text()
+    release, thread = holding(out)
+    try:
+        line = one_line(in_process(capsys, "predict", "--guess", out, "--out", out))
+        with pytest.raises(FolderBusy) as err:
+            api.Solution.of(saved, None).save(out)
+    finally:
+        release.set()
+        thread.join()
+    assert line.startswith(f"optigait predict: error: --out: another optigait process (pid ") and f"is writing '{out}' now" in line, line
+    assert err.value.field == "folder"
+    assert (out / "solution.json").read_text() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["J2"]  # the holder's lock file gone with it
+
+
+def test_bad_input_leaves_no_folder_made_for_the_lock(tmp_path, monkeypatch, capsys, no_solve):
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    line = one_line(in_process(capsys, "predict", "--cost", "J9", "--out", tmp_path / "new" / "deeper" / "out"))
+    assert "--cost" in line and not any(tmp_path.iterdir())
+
+
+def test_check_of_a_file_says_it_is_not_a_result_folder(tmp_path, capsys):
+    (tmp_path / "README.md").write_text("# a file\n")
+    line = one_line(in_process(capsys, "check", tmp_path / "README.md"))
+    assert line == f"optigait check: error: DIR: '{tmp_path / 'README.md'}' is not a result folder (it is a file)"
+    line = one_line(in_process(capsys, "check", tmp_path / "missing"))
+    assert line.endswith(f"result folder '{tmp_path / 'missing'}': not found")
+    assert [p.name for p in tmp_path.iterdir()] == ["README.md"]
+
