@@ -41,6 +41,7 @@ def atomic_folder(folder: str | Path) -> Iterator[Path]:
     existing one is moved aside first and then removed). Holds ``folder``'s lock throughout,
     and first removes the temporaries that dead processes left beside it."""
     folder = Path(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
     with target_lock(folder):
         clear_stale_temporaries(folder)
         tmp = _new_temporary(folder, "tmp")

@@ -346,7 +346,7 @@ def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = 
         progress.write(f"no cached tracking solution: solving the tracking problem first ({folder})\n")
     sol = track(model, settings, progress=progress)
     try:
-        sol.save(folder)
+        sol.save(folder, ours=True)
     except FolderBusy:  # another process is caching this same solution right now
         pass
     return sol, folder

@@ -5,7 +5,6 @@ refused before any work: writing there would delete, or mix with, what the user 
 
 from __future__ import annotations
 
-import json
 import os
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
@@ -29,9 +28,8 @@ WRITES = {"result": "replace it whole, deleting what it holds", "study": "mix th
 
 
 def folder_kind(folder: str | Path) -> str:
-    """"missing", "file", "empty", "result", "study", "model" (nothing but those figures) or
-    "other". A result folder holds solution.json and trajectory.csv, or is a study task's
-    record of a failed solve: its solution.json alone, with the task (study/tasks.py)."""
+    """"missing", "file", "empty", "result" (solution.json and trajectory.csv), "study",
+    "model" (nothing but its figures) or "other"."""
     folder = Path(folder)
     if not folder.exists():
         return "file" if folder.is_symlink() else "missing"  # a dangling link is no folder to make
@@ -40,19 +38,11 @@ def folder_kind(folder: str | Path) -> str:
     names = {p.name for p in folder.iterdir()}
     if not names:
         return "empty"
-    if (folder / META_FILE).is_file() and ((folder / TRAJECTORY_FILE).is_file() or _failed_task(folder / META_FILE)):
+    if (folder / META_FILE).is_file() and (folder / TRAJECTORY_FILE).is_file():
         return "result"
     if (folder / STUDY_FILE).is_file():
         return "study"
     return "model" if names <= set(MODEL_FIGURES) else "other"
-
-
-def _failed_task(meta: Path) -> bool:
-    try:
-        record = json.loads(meta.read_text())
-    except (OSError, ValueError):
-        return False
-    return isinstance(record, dict) and "task" in record and "traceback" in record
 
 
 def unwritable(target: str | Path) -> str | None:
@@ -84,12 +74,12 @@ def check_target(folder: str | Path, field: str, kind: str = "result") -> str:
     problem = unwritable(folder)
     if problem:
         raise InputError(field, problem)
+    if kind == "result" and _holds_working_directory(folder):
+        raise InputError(field, f"'{folder}' is the working directory or holds it; a result folder is replaced whole: give another folder")
     found = folder_kind(folder)
     if found not in ("missing", "empty", kind):
         what = f"is {KINDS[found]}, not {KINDS[kind]}" if found in KINDS else f"is not empty and is not {KINDS[kind]}"
         raise InputError(field, f"'{folder}' {what}: writing there would {WRITES[kind]}; give a new or empty folder")
-    if kind == "result" and _holds_working_directory(folder):
-        raise InputError(field, f"'{folder}' is the working directory or holds it; a result folder is replaced whole: give another folder")
     return found
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -137,12 +138,13 @@ class Solution:
     def table(self) -> np.ndarray:
         return np.column_stack([self.time, self.states, self.controls, self.grf])
 
-    def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None) -> Path:
+    def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None, ours: bool = False) -> Path:
         """Write atomically: build in a temporary sibling folder, then rename over ``folder``,
         which must be new, empty or a result folder (results/folders.py: it is replaced whole),
         and which no other process is writing. ``extra_files`` maps a file name to a function
-        writing it given its path."""
-        with writing(folder, "folder"), atomic_folder(folder) as tmp:
+        writing it given its path. ``ours``: ``folder`` is optigait's own (a cache entry,
+        nothing of the user's), replaced whatever it holds, a broken entry too."""
+        with nullcontext() if ours else writing(folder, "folder"), atomic_folder(folder) as tmp:
             with open(tmp / TRAJECTORY_FILE, "w", newline="") as fh:
                 w = csv.writer(fh)
                 w.writerow(self.columns())

@@ -221,7 +221,7 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
                 sol.meta["guess_task"] = guess_id
         describe(model, sol, config.variant(task.variant))
         sol.meta["task"] = dict(task.record(), digest=digest)
-        sol.save(folder)
+        sol.save(folder, ours=True)  # inside the study folder, checked as such: the study's own
         return dict(sol.meta, skipped=False)
     except Exception as exc:  # a failed solve is a result too: recorded, never chosen
         meta = {

@@ -6,12 +6,12 @@ import os
 import signal
 import socket
 import stat
-import threading
 
 import pytest
 
 from optigait.atomic import atomic_folder, clear_stale_temporaries
 from optigait.locks import FolderBusy, lock_path, target_lock
+from optigait.tests.holders import held_elsewhere
 
 
 def killed_during_save(target) -> None:
@@ -66,25 +66,18 @@ def test_a_result_folder_gets_the_mode_of_a_plain_mkdir(tmp_path, umask):
 
 
 def test_a_lock_is_refused_to_another_holder_and_reentrant_for_its_own(tmp_path):
-    target = tmp_path / "out"
-    taken, release, refused = threading.Event(), threading.Event(), []
-
-    def other():
-        with target_lock(target):
-            taken.set()
-            release.wait(10)
-
-    thread = threading.Thread(target=other)
-    thread.start()
-    taken.wait(10)
-    try:
+    target, entered = tmp_path / "out", []
+    with held_elsewhere(target):
         with pytest.raises(FolderBusy, match=f"another optigait process \\(pid {os.getpid()}\\) is writing '{target}' now"):
             with target_lock(target):
-                refused.append(False)
-    finally:
-        release.set()
-        thread.join()
-    assert refused == [] and not lock_path(target).exists()
+                entered.append(True)
+    assert entered == [] and not lock_path(target).exists()
     with target_lock(target), target_lock(target):  # the command line's hold, then save's
         assert lock_path(target).exists()
     assert not lock_path(target).exists()
+
+
+def test_a_folder_is_written_where_its_parents_are_still_missing(tmp_path):
+    with atomic_folder(tmp_path / "study" / "solves" / "J2") as tmp:
+        (tmp / "a.csv").write_text("")
+    assert [p.name for p in (tmp_path / "study" / "solves").iterdir()] == ["J2"]  # no lock file or temporary left

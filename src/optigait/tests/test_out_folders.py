@@ -2,17 +2,16 @@
 empty folder or one of their own kind (results/folders.py), never over the working directory,
 never while another process writes it; checked before any solve."""
 
-import threading
-
 import numpy as np
 import pytest
 
 from optigait import api
 from optigait.errors import InputError
-from optigait.locks import FolderBusy, target_lock
-from optigait.results.folders import check_target, folder_kind
+from optigait.locks import FolderBusy
+from optigait.results.folders import folder_kind
 from optigait.results.tests.synthetic import half_cycle
 from optigait.tests.commands import in_process
+from optigait.tests.holders import held_elsewhere
 
 
 @pytest.fixture
@@ -116,41 +115,13 @@ def test_a_result_folder_is_replaced_and_an_empty_one_filled(tmp_path, saved):
     assert '"objective": 1.5' in (tmp_path / "empty" / "solution.json").read_text()
 
 
-def test_a_study_tasks_failure_record_may_be_solved_again(tmp_path):
-    task = tmp_path / "J4-from-J2"
-    task.mkdir()
-    (task / "solution.json").write_text('{"status": "failed: RuntimeError: x", "objective": null, "task": {}, "traceback": ""}\n')
-    assert check_target(task, "folder") == "result"
-    (task / "solution.json").write_text('{"status": "mine"}\n')  # a user's own solution.json alone: not optigait's
-    assert folder_kind(task) == "other"
-
-
-def holding(target):
-    """Hold ``target``'s lock in another thread (as another process would) until released."""
-    taken, release = threading.Event(), threading.Event()
-
-    def hold():
-        with target_lock(target):
-            taken.set()
-            release.wait(10)
-
-    thread = threading.Thread(target=hold)
-    thread.start()
-    taken.wait(10)
-    return release, thread
-
-
 def test_a_second_writer_of_one_out_is_refused_and_the_first_ones_result_kept(tmp_path, capsys, no_solve, saved):
     out = saved.save(tmp_path / "J2")
     before = (out / "solution.json").read_text()
-    release, thread = holding(out)
-    try:
+    with held_elsewhere(out):
         line = one_line(in_process(capsys, "predict", "--guess", out, "--out", out))
         with pytest.raises(FolderBusy) as err:
             api.Solution.of(saved, None).save(out)
-    finally:
-        release.set()
-        thread.join()
     assert line.startswith(f"optigait predict: error: --out: another optigait process (pid ") and f"is writing '{out}' now" in line, line
     assert err.value.field == "folder"
     assert (out / "solution.json").read_text() == before
@@ -171,3 +142,19 @@ def test_check_of_a_file_says_it_is_not_a_result_folder(tmp_path, capsys):
     assert line.endswith(f"result folder '{tmp_path / 'missing'}': not found")
     assert [p.name for p in tmp_path.iterdir()] == ["README.md"]
 
+
+
+def test_a_broken_cache_entry_is_replaced_and_a_busy_one_left_to_its_writer(tmp_path, monkeypatch, model, saved):
+    from optigait import pipeline
+
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path))
+    monkeypatch.setattr(pipeline, "track", lambda *a, **kw: saved)  # the tracking solve, without solving
+    settings = pipeline.Settings(intervals=10)
+    _, entry = pipeline.cached_tracking(model, settings, progress=None)
+    (entry / "trajectory.csv").unlink()  # solution.json alone: no result folder, but the cache's own
+    assert folder_kind(entry) == "other"
+    assert pipeline.cached_tracking(model, settings, progress=None)[0] is saved and folder_kind(entry) == "result"
+    (entry / "trajectory.csv").unlink()
+    with held_elsewhere(entry):  # another process caching the same solution: left to it
+        assert pipeline.cached_tracking(model, settings, progress=None)[0] is saved
+    assert sorted(p.name for p in entry.iterdir()) == ["solution.json"]
