@@ -32,7 +32,7 @@ class FolderBusy(InputError):
 
 
 def lock_path(target: str | Path) -> Path:
-    target = Path(target).absolute()
+    target = Path(os.path.abspath(target))  # one name per target however it is spelled ("a/../b"), links not followed
     return target.with_name(f".{target.name}.lock")
 
 

@@ -28,7 +28,7 @@ def no_solve(monkeypatch):
 
 @pytest.fixture
 def users_folder(tmp_path):
-    """The brief's folder of a user: a thesis and a subfolder."""
+    """A user's own folder: a thesis and a subfolder."""
     docs = tmp_path / "out" / "mydocs"
     (docs / "sub").mkdir(parents=True)
     (docs / "thesis.txt").write_text("thesis\n")
@@ -47,7 +47,7 @@ def one_line(r) -> str:
 
 
 @pytest.fixture
-def saved(model):
+def solution(model):
     return half_cycle(model, {"hip_r": lambda ph: 0.3 * np.cos(2 * np.pi * ph)}, nodes=10)
 
 
@@ -69,18 +69,18 @@ def test_out_onto_a_users_folder_keeps_its_files(tmp_path, monkeypatch, capsys, 
     assert keeps(users_folder)
 
 
-def test_out_onto_another_kind_of_optigait_folder_is_refused(tmp_path, capsys, no_solve, saved):
+def test_predict_onto_a_study_folder_keeps_the_study(tmp_path, capsys, no_solve, solution):
     study = tmp_path / "study"
     study.mkdir()
     (study / "study.json").write_text("{}\n")
-    line = one_line(in_process(capsys, "predict", "--guess", saved.save(tmp_path / "guess"), "--out", study))
+    line = one_line(in_process(capsys, "predict", "--guess", solution.save(tmp_path / "guess"), "--out", study))
     assert f"--out: '{study}' is a study folder (study.json), not an optigait result folder" in line
     assert [p.name for p in study.iterdir()] == ["study.json"]
 
 
 @pytest.mark.parametrize("where", ["working directory", "folder around it"])
-def test_out_onto_the_working_directory_is_refused_before_any_solve(tmp_path, monkeypatch, capsys, no_solve, saved, where):
-    result = saved.save(tmp_path / "J2")
+def test_out_onto_the_working_directory_is_refused_before_any_solve(tmp_path, monkeypatch, capsys, no_solve, solution, where):
+    result = solution.save(tmp_path / "J2")
     (result / "figures").mkdir()
     monkeypatch.chdir(result / "figures" if where == "folder around it" else result)
     out = ".." if where == "folder around it" else "."
@@ -90,38 +90,38 @@ def test_out_onto_the_working_directory_is_refused_before_any_solve(tmp_path, mo
 
 
 @pytest.mark.parametrize("save", [lambda sol, folder: sol.save(folder), lambda sol, folder: api.Solution.of(sol, None).save(folder)])
-def test_save_onto_a_users_folder_keeps_its_files(users_folder, saved, save):
+def test_save_onto_a_users_folder_keeps_its_files(users_folder, solution, save):
     with pytest.raises(InputError) as err:
-        save(saved, users_folder)
+        save(solution, users_folder)
     assert err.value.field == "folder" and "is not empty and is not an optigait result folder" in err.value.problem
     assert keeps(users_folder)
 
 
-def test_save_onto_a_file_keeps_the_file(tmp_path, saved):
+def test_save_onto_a_file_keeps_the_file(tmp_path, solution):
     (tmp_path / "somefile").write_text("mine\n")
     with pytest.raises(InputError, match="folder: '.*somefile' exists and is not a folder"):
-        saved.save(tmp_path / "somefile")
+        solution.save(tmp_path / "somefile")
     assert [p.name for p in tmp_path.iterdir()] == ["somefile"] and (tmp_path / "somefile").read_text() == "mine\n"
 
 
-def test_a_result_folder_is_replaced_and_an_empty_one_filled(tmp_path, saved):
+def test_a_result_folder_is_replaced_and_an_empty_one_filled(tmp_path, solution):
     (tmp_path / "empty").mkdir()
-    assert folder_kind(saved.save(tmp_path / "empty")) == "result"
+    assert folder_kind(solution.save(tmp_path / "empty")) == "result"
     (tmp_path / "empty" / "figures").mkdir()  # an earlier save's figures: part of the result folder
-    saved.meta["objective"] = 1.5
-    saved.save(tmp_path / "empty")
+    solution.meta["objective"] = 1.5
+    solution.save(tmp_path / "empty")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty"]  # no temporary, no lock file left
     assert sorted(p.name for p in (tmp_path / "empty").iterdir()) == ["solution.json", "trajectory.csv"]
     assert '"objective": 1.5' in (tmp_path / "empty" / "solution.json").read_text()
 
 
-def test_a_second_writer_of_one_out_is_refused_and_the_first_ones_result_kept(tmp_path, capsys, no_solve, saved):
-    out = saved.save(tmp_path / "J2")
+def test_a_second_writer_of_one_out_is_refused_and_the_first_ones_result_kept(tmp_path, capsys, no_solve, solution):
+    out = solution.save(tmp_path / "J2")
     before = (out / "solution.json").read_text()
     with held_elsewhere(out):
         line = one_line(in_process(capsys, "predict", "--guess", out, "--out", out))
         with pytest.raises(FolderBusy) as err:
-            api.Solution.of(saved, None).save(out)
+            api.Solution.of(solution, None).save(out)
     assert line.startswith(f"optigait predict: error: --out: another optigait process (pid ") and f"is writing '{out}' now" in line, line
     assert err.value.field == "folder"
     assert (out / "solution.json").read_text() == before
@@ -144,17 +144,17 @@ def test_check_of_a_file_says_it_is_not_a_result_folder(tmp_path, capsys):
 
 
 
-def test_a_broken_cache_entry_is_replaced_and_a_busy_one_left_to_its_writer(tmp_path, monkeypatch, model, saved):
+def test_a_broken_cache_entry_is_replaced_and_a_busy_one_left_to_its_writer(tmp_path, monkeypatch, model, solution):
     from optigait import pipeline
 
     monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path))
-    monkeypatch.setattr(pipeline, "track", lambda *a, **kw: saved)  # the tracking solve, without solving
+    monkeypatch.setattr(pipeline, "track", lambda *a, **kw: solution)  # the tracking solve, without solving
     settings = pipeline.Settings(intervals=10)
     _, entry = pipeline.cached_tracking(model, settings, progress=None)
     (entry / "trajectory.csv").unlink()  # solution.json alone: no result folder, but the cache's own
     assert folder_kind(entry) == "other"
-    assert pipeline.cached_tracking(model, settings, progress=None)[0] is saved and folder_kind(entry) == "result"
+    assert pipeline.cached_tracking(model, settings, progress=None)[0] is solution and folder_kind(entry) == "result"
     (entry / "trajectory.csv").unlink()
     with held_elsewhere(entry):  # another process caching the same solution: left to it
-        assert pipeline.cached_tracking(model, settings, progress=None)[0] is saved
+        assert pipeline.cached_tracking(model, settings, progress=None)[0] is solution
     assert sorted(p.name for p in entry.iterdir()) == ["solution.json"]
