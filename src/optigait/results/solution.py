@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,9 +26,8 @@ from ..atomic import atomic_folder
 from ..model import Model
 from ..model.gait2d import GRF_NAMES
 from ..problem.gait import CYCLES, half_cycles
+from .folders import META_FILE, TRAJECTORY_FILE, writing
 
-TRAJECTORY_FILE = "trajectory.csv"
-META_FILE = "solution.json"
 GRF_COLUMNS = GRF_NAMES  # the model's ground reaction rows, by name
 FORMAT_VERSION = 1
 
@@ -138,10 +138,13 @@ class Solution:
     def table(self) -> np.ndarray:
         return np.column_stack([self.time, self.states, self.controls, self.grf])
 
-    def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None) -> Path:
-        """Write atomically: build in a temporary sibling folder, then rename over ``folder``.
-        ``extra_files`` maps a file name to a function writing it given its path."""
-        with atomic_folder(folder) as tmp:
+    def save(self, folder: str | Path, extra_files: dict[str, callable] | None = None, ours: bool = False) -> Path:
+        """Write atomically: build in a temporary sibling folder, then rename over ``folder``,
+        which must be new, empty or a result folder (results/folders.py: it is replaced whole),
+        and which no other process is writing. ``extra_files`` maps a file name to a function
+        writing it given its path. ``ours``: ``folder`` is optigait's own (a cache entry,
+        nothing of the user's), replaced whatever it holds, a broken entry too."""
+        with nullcontext() if ours else writing(folder, "folder"), atomic_folder(folder) as tmp:
             with open(tmp / TRAJECTORY_FILE, "w", newline="") as fh:
                 w = csv.writer(fh)
                 w.writerow(self.columns())
@@ -199,7 +202,7 @@ def load_solution(folder: str | Path, model: Model | None = None, same_parameter
     a solution of another variant is still a valid initial guess)."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise SolutionError(f"result folder '{folder}': not found")
+        raise SolutionError(f"'{folder}' is not a result folder (it is a file)" if folder.exists() else f"result folder '{folder}': not found")
     meta_path, traj_path = folder / META_FILE, folder / TRAJECTORY_FILE
     for p in (meta_path, traj_path):
         if not p.is_file():
