@@ -8,10 +8,13 @@ import os
 import shlex
 import sys
 import time
+import warnings
+from contextlib import contextmanager
 from pathlib import Path
 
 from . import __version__
 from .errors import InputError
+from .interrupt import sigterm_as_ctrl_c
 from .settings import DEFAULT_COST, FIELDS, FIRST_COST
 from .settings import default as default_setting
 
@@ -549,13 +552,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@contextmanager
+def _warnings_as_lines(command: str):
+    """Each warning as one line of the command's (Python's own format adds the file, line and
+    source of the warning, which say nothing to a user)."""
+    previous = warnings.formatwarning
+    warnings.formatwarning = lambda message, category, filename, lineno, line=None: f"optigait {command}: warning: {message}\n"
+    try:
+        yield
+    finally:
+        warnings.formatwarning = previous
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.argv = argv
     try:
-        return args.func(args)
+        # a TERM (a job scheduler, kill) stops as cleanly as Ctrl-C
+        with sigterm_as_ctrl_c(), _warnings_as_lines(args.command):
+            return args.func(args)
     except UsageError as exc:
         print(f"optigait {args.command}: error: {exc}", file=sys.stderr)
         return 2

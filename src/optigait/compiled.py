@@ -12,6 +12,13 @@ later build of the same model, cost family and mesh, in any process, loads it in
 Two processes asking for the same function at once (a study's workers) compile it once: the
 second waits on a lock file.
 
+A library is loaded only when it is still what was compiled for its function: its sha256 and
+the job it was made for are written beside it (``<name>.json``) once it is in place, and checked
+before it is loaded (a library cut short on disk kills the process that loads it with SIGBUS,
+changed bytes with SIGSEGV); once loaded, its inputs, outputs and sparsity patterns and its
+values at one fixed input must be the function's (a library of another mesh has the same
+signature and other constants). A library that fails is compiled again, with a warning saying why.
+
 Compiling only ever makes a solve faster, never different or impossible: without a compiler,
 with ``OPTIGAIT_COMPILE=0``, or when anything on the way fails (the cache folder, the compiler,
 loading the library), the function stays in the virtual machine, with a warning.
@@ -36,8 +43,10 @@ from pathlib import Path
 from typing import Sequence, TextIO
 
 import casadi as ca
+import numpy as np
 
-from .cache import cache_dir, graph_digest
+from .cache import cache_dir, graph_digest, seal_problem, write_seal
+from .interrupt import check_interrupt
 
 COMPILE_ENV = "OPTIGAIT_COMPILE"  # 0, no, off or false: never compile; otherwise compile when a compiler is found
 OFF = ("0", "no", "off", "false")
@@ -49,6 +58,7 @@ FLAGS = ("-O1", "-ffp-contract=off", "-fPIC", "-shared")
 CODEGEN_OPTIONS = {"with_header": False}
 FOLDER = "compiled"
 TIMEOUT_S = 600.0  # a compiler that has not finished by then is stopped, and the function not compiled
+POLL_S = 0.1  # how often a wait for the compilers looks for a stop request (Ctrl-C, SIGTERM)
 
 _failed: set[str] = set()  # digests whose compile failed in this process: not tried again
 
@@ -62,6 +72,24 @@ class _Job:
     @property
     def build(self) -> Path:
         return self.library.with_suffix(".build")
+
+    @property
+    def seal(self) -> Path:
+        return self.library.with_suffix(".json")
+
+    @property
+    def made_for(self) -> dict:
+        return {"function": self.function.name(), "job": self.name}
+
+    def problem(self) -> str | None:
+        """Why the library on disk must not be loaded (None: it may)."""
+        if not self.library.exists():
+            return "not compiled yet"
+        return seal_problem(self.seal, self.made_for, [self.library])
+
+    def discard(self) -> None:
+        self.seal.unlink(missing_ok=True)  # first: a library without its seal is never loaded
+        self.library.unlink(missing_ok=True)
 
 
 def compiler() -> list[str] | None:
@@ -99,7 +127,7 @@ def compiled(functions: Sequence[ca.Function], progress: TextIO | None = None, f
     jobs = [_Job(f, name := f"{f.name()}_{graph_digest(f, identity)[:20]}", folder / f"{name}.so") for f in functions]
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        _ensure([j for j in jobs if not j.library.exists() and j.name not in _failed], cc, folder, progress)
+        _ensure([j for j in jobs if j.name not in _failed and j.problem() is not None], cc, folder, progress)
     except (OSError, RuntimeError) as exc:  # slower, not wrong
         warnings.warn(f"cannot compile in {folder} ({exc}); evaluating in CasADi's virtual machine", stacklevel=2)
         return list(functions)
@@ -107,25 +135,54 @@ def compiled(functions: Sequence[ca.Function], progress: TextIO | None = None, f
 
 
 def _load(job: _Job, cc: list[str], progress: TextIO | None) -> ca.Function:
-    """The job's library; a library that does not load (copied from another machine, cut short
-    on disk) is compiled again once."""
+    """The job's library, checked against the function it replaces; one that does not load
+    (copied from another machine) or is not the function (``_differs``) is compiled again once."""
     for attempt in range(2):
         if job.name in _failed or not job.library.exists():
             return job.function
         try:
-            return ca.external(job.function.name(), str(job.library))
+            loaded = ca.external(job.function.name(), str(job.library))
+            why = _differs(loaded, job.function)
         except RuntimeError as exc:
-            if attempt == 1:
-                break
-            warnings.warn(f"{job.library} does not load ({str(exc).splitlines()[0][:200]}); compiling it again", stacklevel=3)
-            job.library.unlink(missing_ok=True)
+            loaded, why = None, f"does not load ({str(exc).splitlines()[0][:200]})"
+        if why is None:
+            return loaded
+        # unloaded (CasADi closes a library with its last Function): dlopen would otherwise
+        # hand the same path's library back instead of the one compiled again
+        del loaded
+        if attempt == 0:
+            warnings.warn(f"{job.library}: {why}; compiling it again", stacklevel=3)
+        else:
+            warnings.warn(f"{job.library} compiled again: still {why}; evaluating it in CasADi's virtual machine", stacklevel=3)
+        job.discard()
+        if attempt == 0:
             _ensure([job], cc, job.library.parent, progress)
     _failed.add(job.name)
     return job.function
 
 
+def _differs(loaded: ca.Function, f: ca.Function) -> str | None:
+    """Why a loaded library is not ``f`` compiled (None: it is): other inputs or outputs, other
+    sparsity patterns, or other values at one fixed input (the compiled code rounds as the
+    virtual machine does, so equal to the bit). The evaluation costs one call of each."""
+    if (loaded.name_in(), loaded.name_out()) != (f.name_in(), f.name_out()):
+        return f"its inputs and outputs {loaded.name_in()} -> {loaded.name_out()} are not the function's {f.name_in()} -> {f.name_out()}"
+    for kind, mine, theirs in (("input", f.sparsity_in, loaded.sparsity_in), ("output", f.sparsity_out, loaded.sparsity_out)):
+        names = f.name_in() if kind == "input" else f.name_out()
+        for i, name in enumerate(names):
+            if mine(i) != theirs(i):
+                return f"its {kind} {name} has another sparsity pattern than the function's"
+    rng = np.random.default_rng(0)  # away from 0 and 1, where powers and logarithms are special
+    x = [ca.DM(f.sparsity_in(i), rng.uniform(0.25, 0.75, f.sparsity_in(i).nnz())) for i in range(f.n_in())]
+    for name, a, b in zip(f.name_out(), loaded.call(x), f.call(x)):
+        if not np.array_equal(np.asarray(a.nonzeros()), np.asarray(b.nonzeros()), equal_nan=True):
+            return f"its output {name} at a fixed input differs from the function's (a library of another function or mesh?)"
+    return None
+
+
 def _ensure(jobs: list[_Job], cc: list[str], folder: Path, progress: TextIO | None) -> None:
-    """Compile the jobs whose library is still missing once their locks are held."""
+    """Compile the jobs whose library is still missing or must not be loaded once their locks
+    are held (another process may have compiled it meanwhile)."""
     if not jobs:
         return
     jobs = sorted({j.name: j for j in jobs}.values(), key=lambda j: j.name)  # a lock taken twice would wait on itself
@@ -139,7 +196,7 @@ def _ensure(jobs: list[_Job], cc: list[str], folder: Path, progress: TextIO | No
                     progress.write(f"waiting for another process compiling {j.function.name()} ({folder})\n")
                     progress.flush()
                 fcntl.flock(lock, fcntl.LOCK_EX)
-        todo = [j for j in jobs if not j.library.exists()]
+        todo = [j for j in jobs if _stale(j)]
         cores = os.cpu_count() or 1
         t0 = time.perf_counter()
         if todo and progress is not None:
@@ -154,10 +211,22 @@ def _ensure(jobs: list[_Job], cc: list[str], folder: Path, progress: TextIO | No
             progress.flush()
 
 
+def _stale(job: _Job) -> bool:
+    """Whether the job must be compiled (its lock held): no library, or one that must not be
+    loaded, which is then removed, with a warning saying why."""
+    why = job.problem()
+    if why is not None and job.library.exists():
+        warnings.warn(f"compiled code in {job.library.parent}: {why}; compiling it again", stacklevel=5)
+        job.discard()
+    return why is not None
+
+
 def _compile(jobs: list[_Job], cc: list[str]) -> None:
     """One compiler per job, side by side; each build in its own folder beside the library
     (a killed process's leftover is cleared first: its lock is held), moved in whole. On any
-    way out the compilers still running are stopped: orphans would hold cores for seconds."""
+    way out (Ctrl-C, SIGTERM from the command line) the compilers still running are stopped,
+    each with the processes it started (its own process group: gcc runs cc1 and as): orphans
+    would hold cores for seconds."""
     running = []
     try:
         for j in jobs:
@@ -167,28 +236,40 @@ def _compile(jobs: list[_Job], cc: list[str]) -> None:
             source.add(j.function)
             source.generate(str(j.build) + os.sep)
             command = [*cc, *FLAGS, str(j.build / f"{j.name}.c"), "-o", str(j.build / j.library.name), "-lm"]
-            running.append((j, subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)))
+            running.append((j, subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)))
         for j, process in running:
             _finish(j, process)
     finally:
         for j, process in running:
-            if process.poll() is None:
-                process.kill()
-                process.wait()
+            _stop(process)
             shutil.rmtree(j.build, ignore_errors=True)
 
 
+def _stop(process: subprocess.Popen) -> None:
+    """The compiler and every process of its group, killed (a no-op once it has ended)."""
+    if process.poll() is None:  # not reaped: its pid, the group's id, is still its own
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        process.wait()
+
+
 def _finish(job: _Job, process: subprocess.Popen) -> None:
-    try:
-        _, err = process.communicate(timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        _, err = process.communicate()
-        err = f"stopped after {TIMEOUT_S:g} s"
-    if process.returncode == -signal.SIGINT:
-        raise KeyboardInterrupt  # Ctrl-C reached the compiler too: stop, as the user asked
+    """Wait for the job's compiler (a stop request is raised meanwhile as a KeyboardInterrupt);
+    on success move the library into place, then write its seal."""
+    err, deadline = None, time.monotonic() + TIMEOUT_S
+    while err is None:
+        try:
+            _, err = process.communicate(timeout=POLL_S)
+        except subprocess.TimeoutExpired:
+            check_interrupt()  # Ctrl-C or SIGTERM deferred while CasADi builds: stop now
+            if time.monotonic() > deadline:
+                _stop(process)
+                err = f"stopped after {TIMEOUT_S:g} s"
     if process.returncode == 0:
         os.replace(job.build / job.library.name, job.library)  # whole or not at all
+        write_seal(job.seal, job.made_for, [job.library])
         return
     _failed.add(job.name)
     tail = " | ".join(err.strip().splitlines()[-3:])[:300]

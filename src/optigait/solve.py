@@ -6,13 +6,9 @@ callers must look at ``converged`` before using the trajectory as an answer.
 
 from __future__ import annotations
 
-import os
-import signal
 import sys
-import threading
 import time
 from collections import OrderedDict
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TextIO
 
@@ -21,6 +17,7 @@ import numpy as np
 
 from .cache import graph_digest
 from .compiled import compiled
+from .interrupt import check_interrupt, deferred_interrupt, hold_point, interrupt_requested  # noqa: F401  (imported from here by callers)
 from .settings import default
 from .transcription import Trajectory, Transcription
 
@@ -57,9 +54,6 @@ class SolveResult:
 
 
 PLAIN_LINE_INTERVAL_S = 5.0  # where the stream is not a terminal, one progress line this often
-
-_interrupt = threading.Event()
-
 
 def _now() -> float:
     return time.perf_counter()
@@ -111,7 +105,7 @@ class _Progress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, args):
-        if _interrupt.is_set():
+        if interrupt_requested():
             return [1]  # non-zero: IPOPT stops with User_Requested_Stop
         if self.stream is None and self.rescale_below is None:
             return self._after_first([0])
@@ -135,7 +129,7 @@ class _Progress(ca.Callback):
         if not self.held:
             self.held = True
             hold_point("ipopt")
-            if _interrupt.is_set():
+            if interrupt_requested():
                 return [1]
         return ret
 
@@ -178,50 +172,6 @@ def objective_scale(transcription: Transcription, w0: np.ndarray) -> float:
     f = ca.Function("objective", [transcription.nlp["x"], transcription.nlp["p"]], [transcription.nlp["f"]])
     f0 = abs(float(f(w0, transcription.parameters)))
     return 1.0 / f0 if np.isfinite(f0) and f0 > 1e-300 else 1.0
-
-
-def _defer(signum, frame):
-    _interrupt.set()
-
-
-@contextmanager
-def deferred_interrupt():
-    """Ctrl-C inside the block only sets a flag: ``check_interrupt`` (called between build
-    steps), the IPOPT callback and the end of the block turn it into a KeyboardInterrupt
-    raised from Python. Raised at once, it would land inside CasADi's C++ (building the NLP,
-    IPOPT), which swallows it or turns it into a SystemError. Only the main thread can own
-    signal handlers; elsewhere, and inside an outer block, this only passes through."""
-    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is _defer:
-        yield
-        return
-    _interrupt.clear()
-    previous = signal.signal(signal.SIGINT, _defer)
-    try:
-        yield
-        check_interrupt()
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        _interrupt.clear()
-
-
-def check_interrupt() -> None:
-    if _interrupt.is_set():
-        raise KeyboardInterrupt
-
-
-# A test hook, never set in use: with OPTIGAIT_TEST_HOLD=<name>, the hold point of that name
-# says "hold: <name>" on standard error and waits until Ctrl-C is requested (at most
-# HOLD_TIMEOUT_S), so that a test signals inside a build or a solve whatever the machine's speed.
-HOLD_ENV = "OPTIGAIT_TEST_HOLD"
-HOLD_TIMEOUT_S = 300.0
-
-
-def hold_point(name: str) -> None:
-    if os.environ.get(HOLD_ENV) != name:
-        return
-    sys.stderr.write(f"hold: {name}\n")
-    sys.stderr.flush()
-    _interrupt.wait(HOLD_TIMEOUT_S)
 
 
 OBJECTIVE_RTOL = 1e-3  # an objective is converged when a re-scaled restart changes it less than this
