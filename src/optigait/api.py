@@ -16,7 +16,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any, Iterable, TextIO
 
-from .errors import InputError
+from .errors import InputError, TrackingNotConverged  # noqa: F401  (optigait.TrackingNotConverged)
 from .results import Solution as _Saved
 from .results import SolutionError, load_solution
 
@@ -291,7 +291,8 @@ def predict(
     """Predict gait from an optimality principle: ``cost`` J1..J8 (default J4), "metabolic", or a
     ``Cost`` (a weighted sum of terms: ``optigait.terms``); ``p``, ``weighting``: a custom
     Eq. 9 cost; ``cost_file``: a cost file's weighted terms (docs/costs.md). ``guess``: a result folder or Solution to start from
-    (default: ``baseline`` if given, else the cached tracking solution of Winter's data);
+    (default: ``baseline`` if given, else the cached tracking solution of Winter's data; a
+    tracking solve that does not converge raises ``TrackingNotConverged`` before any prediction);
     ``baseline``: the unchanged model's solution of the same cost, compared with the
     prediction. Other settings by name (``scheme``, ``tolerance``, ``max_iterations``,
     ``refine_from``, ``tracking_effort_weight``); ``progress``: a stream for progress lines."""

@@ -13,7 +13,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from . import __version__
-from .errors import InputError
+from .errors import InputError, TrackingNotConverged
 from .interrupt import sigterm_as_ctrl_c
 from .settings import DEFAULT_COST, FIELDS, FIRST_COST
 from .settings import default as default_setting
@@ -579,6 +579,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:  # every layer's bad-input error, worded for the command line
         print(f"optigait {args.command}: error: {exc.worded('cli')}", file=sys.stderr)
         return 2
+    except TrackingNotConverged as exc:  # nothing solved from it, nothing written
+        print(f"optigait {args.command}: {exc.worded('cli')}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"optigait {args.command}: interrupted", file=sys.stderr)
         return 130

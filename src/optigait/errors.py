@@ -34,3 +34,22 @@ def spelling(name: str, front_end: str) -> str:
     if name in FIELD and FIELD[name].flag:
         return FIELD[name].flag
     return _CLI.get(name, "--" + name.replace("_", "-"))
+
+
+class TrackingNotConverged(RuntimeError):
+    """The tracking solve whose solution is a prediction's start did not converge: a point
+    IPOPT stopped at may be far from any gait, so the prediction stops before its solve (the
+    command line's exit status 1, as for any solve that did not converge)."""
+
+    _OTHER_START = {
+        "cli": "--guess DIR gives another start",
+        "python": "guess= (a result folder or Solution) gives another start",
+        "study": "the predictions that start from it are not solved",
+    }
+
+    def __init__(self, status: str | None, front_end: str = "python"):
+        self.status = status
+        super().__init__(self.worded(front_end))
+
+    def worded(self, front_end: str = "python") -> str:
+        return f"the tracking solve did not converge ({self.status}), so it is no start: {self._OTHER_START[front_end]}"

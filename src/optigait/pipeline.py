@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import platform
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
@@ -16,7 +17,8 @@ import scipy
 
 from . import __version__
 from .analysis.plausibility import plausibility
-from .cache import cache_dir
+from .cache import cache_dir, seal_problem, write_seal
+from .errors import TrackingNotConverged
 from .model import Model
 from .problem.costs import Cost, CostTerm, tracking_cost
 from .problem.gait import GaitProblem, choose_cycle, half_cycles
@@ -24,6 +26,7 @@ from .problem.gait_data import GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
+from .results.solution import META_FILE, TRAJECTORY_FILE
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
 from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
 from .transcription import SCHEMES, Trajectory, Transcription
@@ -330,19 +333,55 @@ def _track_from_data(model: Model, s: Settings, w: GaitData, cost, progress, lab
         return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track")
 
 
-def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
-    """The tracking solution for this model, mesh and scheme, computed once and cached."""
+TRACKING_SEAL = "cached.json"  # in a cache entry: what it was solved for and its files' sha256 (cache.write_seal)
+
+
+def tracking_entry(model: Model, settings: Settings) -> tuple[Path, dict]:
+    """The cache folder of the tracking solution for this model, mesh and scheme, and what a
+    solution there must have been solved for (its seal records it)."""
+    cycle = solve_cycle(model, settings)
+    made_for = {
+        "kind": "track", "data": winter_data().source, "optigait": __version__, "model_digest": model.params.digest(),
+        "scheme": settings.scheme, "intervals": settings.intervals, "tolerance": settings.tolerance,
+        "tracking_effort_weight": settings.tracking_effort_weight, "cycle": cycle,
+    }
     # the package version is part of the key: a solver change makes another tracking solution
-    full = "-full" if solve_cycle(model, settings) == "full" else ""  # half-cycle keys as before full cycles existed
-    folder = cache_dir() / f"tracking-{__version__}-{model.params.digest()}-{settings.scheme}-{settings.intervals}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}{full}"
-    try:
-        sol = load_solution(folder, model)
-        if sol.converged:
+    full = "-full" if cycle == "full" else ""  # half-cycle keys as before full cycles existed
+    name = f"tracking-{__version__}-{made_for['model_digest']}-{settings.scheme}-{settings.intervals}-tol{settings.tolerance:g}-effort{settings.tracking_effort_weight:g}{full}"
+    return cache_dir() / name, made_for
+
+
+def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:
+    """The tracking solution for this model, mesh and scheme, computed once and cached. An
+    entry that is not what was cached for them (edited, replaced, cut short, unsealed) is not
+    used: a warning says why, and it is solved again and replaced. A tracking solve that did
+    not converge is not cached and raises TrackingNotConverged: it is no start."""
+    folder, made_for = tracking_entry(model, settings)
+    if folder.exists():
+        sol, why = _cached_entry(folder, made_for, model)
+        if sol is not None:
             return sol, folder
-    except SolutionError:
-        pass
-    if progress is not None:
+        warnings.warn(f"cached tracking solution {folder} not used: {why}; solving the tracking problem again", stacklevel=2)
+    elif progress is not None:
         progress.write(f"no cached tracking solution: solving the tracking problem first ({folder})\n")
     sol = track(model, settings, progress=progress)
-    sol.save(folder)
+    if not sol.converged:
+        raise TrackingNotConverged(sol.meta.get("status"))
+
+    def seal(path: Path) -> None:  # Solution.save writes it after the entry's two files
+        write_seal(path, made_for, [path.parent / TRAJECTORY_FILE, path.parent / META_FILE])
+
+    sol.save(folder, extra_files={TRACKING_SEAL: seal})
     return sol, folder
+
+
+def _cached_entry(folder: Path, made_for: dict, model: Model) -> tuple[Solution | None, str]:
+    """A tracking cache entry's solution, or None and why it must not be the start."""
+    why = seal_problem(folder / TRACKING_SEAL, made_for, [folder / TRAJECTORY_FILE, folder / META_FILE])
+    if why is not None:
+        return None, why
+    try:
+        sol = load_solution(folder, model)
+    except SolutionError as exc:
+        return None, str(exc)
+    return (sol, "") if sol.converged else (None, f"it did not converge ({sol.meta.get('status')})")

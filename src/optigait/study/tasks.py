@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from ..atomic import atomic_folder
+from ..errors import TrackingNotConverged
 from ..model.variants import BASELINE
 from ..results import SolutionError, load_solution
 from ..results.solution import META_FILE
@@ -240,18 +241,22 @@ def _guess(study: Path, task: Task, model):
     """The solution a predictive task starts from, and its task id. A sweep's speed whose
     neighbour did not converge starts from the tracking solution instead: a failed solve has
     no trajectory, and a non-converged one may be far from any gait, while the tracking
-    solution is always a gait (and the chain goes on from this speed's own solution)."""
+    solution is a gait (and the chain goes on from this speed's own solution). A tracking
+    solution that did not converge is no start, as for a prediction (pipeline.cached_tracking)."""
     try:
         guess = load_solution(task_folder(study, task.guess), model)
-        if task.speed is None or guess.converged or task.guess == TRACKING:
+        if (task.speed is None and task.guess != TRACKING) or guess.converged:
             return guess, task.guess
     except SolutionError as exc:
         if task.speed is None or task.guess == TRACKING:
             raise RuntimeError(f"guess {task.guess} has no solution: {exc}") from None
     try:
-        return load_solution(task_folder(study, TRACKING), model), TRACKING
+        tracking = load_solution(task_folder(study, TRACKING), model)
     except SolutionError as exc:
         raise RuntimeError(f"guess {TRACKING} has no solution: {exc}") from None
+    if not tracking.converged:
+        raise TrackingNotConverged(tracking.meta.get("status"), "study")
+    return tracking, TRACKING
 
 
 def _write_failure(folder: Path, meta: dict) -> None:
