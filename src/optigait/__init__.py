@@ -20,7 +20,10 @@ __version__ = "0.11.0"
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
-_API = ("InputError", "SealedSolutionError", "Solution", "StudyResult", "check", "landscape", "load", "predict", "study", "sweep", "track", "TrackingNotConverged")
+_API = (
+    "InputError", "SealedSolutionError", "Solution", "StudyResult", "TrackingNotConverged", "check", "landscape", "load", "predict", "study", "sweep",
+    "track",
+)
 
 
 def __getattr__(name: str):

@@ -21,7 +21,7 @@ from optigait.results.solution import META_FILE, TRAJECTORY_FILE
 from optigait.results.tests.synthetic import half_cycle
 from optigait.settings import Settings
 from optigait.study.config import config_from_dict
-from optigait.study.tasks import TRACKING, plan, run_task, task_folder
+from optigait.study.tasks import TRACKING, _guess, plan, run_task, task_folder
 from optigait.tests.commands import in_process
 
 SETTINGS = Settings(intervals=10)
@@ -146,3 +146,16 @@ def test_a_study_tracking_that_did_not_converge_is_no_start(model, tmp_path, mon
         "the predictions that start from it are not solved"
     )
     assert json.loads((task_folder(tmp_path, "J2-from-tracking") / META_FILE).read_text())["status"] == meta["status"]
+
+
+@pytest.mark.parametrize("tracking_converged", [True, False])
+def test_a_sweeps_speed_after_a_failed_neighbour_starts_from_tracking_only_if_it_converged(model, tmp_path, tracking_converged):
+    config = config_from_dict(tomllib.loads('intervals = 10\ncosts = ["J2"]\nspeeds = "1.2,1.3"\n'))
+    tasks = {t.id: t for t in plan(config)}
+    _tracking(model, 10, converged=tracking_converged).save(task_folder(tmp_path, TRACKING))
+    _tracking(model, 10, converged=False, kind="predict").save(task_folder(tmp_path, "J2-at-1.30"))
+    if tracking_converged:
+        assert _guess(tmp_path, tasks["J2-at-1.20"], model)[1] == TRACKING
+    else:
+        with pytest.raises(optigait.TrackingNotConverged, match=f"did not converge \\({NOT_CONVERGED}\\)"):
+            _guess(tmp_path, tasks["J2-at-1.20"], model)
