@@ -157,4 +157,4 @@ def test_a_broken_cache_entry_is_replaced_and_a_busy_one_left_to_its_writer(tmp_
     (entry / "trajectory.csv").unlink()
     with held_elsewhere(entry):  # another process caching the same solution: left to it
         assert pipeline.cached_tracking(model, settings, progress=None)[0] is solution
-    assert sorted(p.name for p in entry.iterdir()) == ["solution.json"]
+    assert sorted(p.name for p in entry.iterdir()) == ["cached.json", "solution.json"]  # as the other writer left it
