@@ -491,19 +491,19 @@ def _run(cfg, out, workers, scheduler, progress, command) -> StudyResult:
     import io
     import time
 
-    from .study.runner import StudyError, run_study
+    from .study.runner import StudyError, check_workers, run_study
 
-    if workers is not None and workers < 1:
-        raise InputError("workers", f"must be >= 1, got {workers}")
     folder = Path(out)
     t0 = time.perf_counter()
     try:
+        check_workers(workers)
         stream = sys.stdout if progress == "stdout" else progress or io.StringIO()  # "stdout": the stream of the call's time
         run_study(cfg, folder, scheduler=scheduler, workers=workers, stream=stream)
     except StudyError as exc:
         text = str(exc)
-        if text.startswith("scheduler: "):
-            raise InputError("scheduler", text.removeprefix("scheduler: ")) from None
+        for name in ("scheduler", "workers"):
+            if text.startswith(f"{name}: "):
+                raise InputError(name, text.removeprefix(f"{name}: ")) from None
         raise InputError("out", text) from None
     wall = time.perf_counter() - t0
     report = study_report(folder, cfg, wall, command)

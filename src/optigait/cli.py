@@ -442,6 +442,13 @@ def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defa
     p.set_defaults(given={})
 
 
+def _add_cluster_options(p: argparse.ArgumentParser) -> None:
+    from .study.limits import MAX_WORKERS
+
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help=f"local workers, 1 to {MAX_WORKERS} (default: one per core)")
+
+
 def _add_predict_parser(sub) -> None:
     p = sub.add_parser("predict", help="predict gait from an optimality principle")
     p.add_argument("--cost", help=f"cost of the paper's family, J1..J8, or metabolic (Umberger 2003/2010 net metabolic power) (default {DEFAULT_COST})")
@@ -470,8 +477,7 @@ def _add_sweep_parser(sub) -> None:
     _add_setting_options(p, skip=("speed",))  # every speed of the sweep is its own
     _add_model_options(p, params=False)
     p.add_argument("--out", required=True, help="sweep folder: solves/<cost>-at-<speed>/, speeds.csv, figures/, report.html (required)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.set_defaults(func=cmd_sweep, given={}, speed=default_setting("speed"))
 
 
@@ -529,8 +535,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("study", help="the paper's study on Dask: every cost from two guesses, figures, report")
     p.add_argument("--config", help="study file (TOML); default: the paper's protocol")
     p.add_argument("--out", default="out/study", help="study folder (default out/study)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.add_argument("--report-only", metavar="DIR", help="rebuild figures and report of a study folder")
     p.set_defaults(func=cmd_study)
 
@@ -539,12 +544,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("landscape", help="how many optima: one cost from its paper's guess and N further starts, on Dask")
     p.add_argument("--cost", help=f"cost: J1..J8 or metabolic (default {FIRST_COST})")
     p.add_argument("--cost-file", metavar="FILE", help="a cost file instead: a weighted sum of terms (docs/costs.md) (default: none)")
-    p.add_argument("--starts", type=int, required=True, help="further starts besides the tracking guess [1], >= 1 (required)")
+    from .study.limits import MAX_STARTS
+
+    p.add_argument("--starts", type=int, required=True, help=f"further starts besides the tracking guess [1], 1 to {MAX_STARTS} (required)")
     p.add_argument("--seed", type=int, default=0, help="seed of the starts [1]: the same seed, the same starts (default %(default)s)")
     _add_setting_options(p)
     p.add_argument("--out", required=True, help="landscape folder: solves/, landscape.csv, summary.csv, figures/, report.html (required)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.set_defaults(func=cmd_landscape, given={})
 
     _add_result_parsers(sub)

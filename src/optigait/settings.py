@@ -32,6 +32,16 @@ CYCLE_CHOICES = ("auto", "half", "full")
 
 # the paper's mesh: the default mesh, and the mesh a finer prediction is first solved on
 PAPER_INTERVALS = 50
+# Building a J2 prediction's NLP and its derivatives peaks at 0.35 MB per interval over the
+# 89 MB of the imports (119 MB at 50 intervals, 240 MB at 400, 449 MB at 1000: resource's
+# ru_maxrss after build_gait and NLPFunctions.of, 2026-12-22), and a solve's time grows about
+# linearly (10 s at 200 intervals, docs/performance.md): 2000 intervals, 40 times the paper's
+# mesh and 10 times the finest one measured, is about 0.8 GB and a quarter of an hour of one
+# solve; a million (1e6, 350 GB) is a typing slip, not a mesh.
+MAX_INTERVALS = 2000
+# IPOPT's max_iter is a C int; the slowest solve of the studies took 1163 iterations
+# (docs/costs.md, J2 + 1e-6 accelerations): 100000 is 86 times that, hours of one solve
+MAX_ITERATIONS = 100_000
 
 COUNT_UNITS = ("intervals", "iterations")  # units that are counts: "a whole number of ..."
 
@@ -72,7 +82,7 @@ class Field:
             return ", ".join(self.choices)
         if self.kind is int:
             noun = f" of {self.unit}" if self.unit in COUNT_UNITS else ""
-            return f"a whole number{noun} >= {self.low:g}"
+            return f"a whole number{noun} in [{self.low:g}, {self.high:g}]"
         if self.kind is tuple:
             return f"two numbers 0 < lower <= upper [{self.unit}]"
         return self.interval() + (f" {self.unit}" if self.unit not in ("", "1") else "")
@@ -89,7 +99,7 @@ class Field:
             ok = isinstance(value, (tuple, list)) and len(value) == 2 and all(map(_is_number, value)) and 0 < value[0] <= value[1]
             return None if ok else f"need {self.allowed()}, got {value!r}"
         if self.kind is int:
-            ok = isinstance(value, int) and not isinstance(value, bool) and value >= self.low
+            ok = isinstance(value, int) and not isinstance(value, bool) and self.low <= value <= self.high
             return None if ok else f"must be {self.allowed()}, got {value!r}"
         ok = _is_number(value) and _above(value, self.low, self.open_low) and _above(self.high, value, self.open_high)
         return None if ok else f"must be in {self.allowed()}, got {value!r}"
@@ -100,7 +110,7 @@ class Field:
         if self.choices:
             allowed = f": {' or '.join(self.choices)}"
         elif self.kind is int:
-            allowed = f", at least {self.low:g}"
+            allowed = f", {self.low:g} to {self.high:g}"
         elif self.kind is tuple:
             allowed = ", lower and upper, 0 < lower <= upper"
         else:
@@ -122,12 +132,12 @@ FIELDS: tuple[Field, ...] = (
     Field(
         "intervals", int, PAPER_INTERVALS, "intervals", "mesh: collocation intervals over the half cycle (N intervals give N + 1 nodes; a full-cycle solve has 2N); "
         "a prediction on more than --refine-from is solved on that many first",
-        flag="--intervals", key="intervals", flag_aliases=("--nodes",), key_aliases=("nodes",), low=5,
+        flag="--intervals", key="intervals", flag_aliases=("--nodes",), key_aliases=("nodes",), low=5, high=MAX_INTERVALS,
     ),
     Field(
         "refine_from", int, PAPER_INTERVALS, "intervals", "a prediction on more intervals than this is solved on this many first and continued "
         "from that solution and its multipliers (pipeline.refine); as many as --intervals or more: solved directly",
-        flag="--refine-from", key="refine_from", low=5, recorded_at_default=False,
+        flag="--refine-from", key="refine_from", low=5, high=MAX_INTERVALS, recorded_at_default=False,
     ),
     Field(
         "scheme", str, "euler", "", "transcription scheme: euler (backward Euler, velocities the positions' differences), "
@@ -139,7 +149,7 @@ FIELDS: tuple[Field, ...] = (
         "tolerance", float, 1e-6, "1", "IPOPT tolerance (the objective is scaled to 1 at the guess)",
         flag="--tol", key="tolerance", low=0.0, high=1.0, open_low=True, open_high=True,
     ),
-    Field("max_iterations", int, 3000, "iterations", "IPOPT iteration limit", flag="--max-iter", key="max_iterations", low=1),
+    Field("max_iterations", int, 3000, "iterations", "IPOPT iteration limit", flag="--max-iter", key="max_iterations", low=1, high=MAX_ITERATIONS),
     Field(
         "tracking_effort_weight", float, TRACKING_EFFORT_WEIGHT, "1", "weight of the p = 2 effort term in the tracking problem",
         flag="--tracking-effort-weight", key="tracking_effort_weight", low=0.0, high=1e3, open_high=True,

@@ -61,6 +61,8 @@ from ..problem.gait import choose_cycle
 from ..problem.costs import COST_FAMILY, METABOLIC, Cost, CostError, Effort, as_cost, custom_cost, named_cost
 from ..settings import FIELDS, FIRST_COST, Settings, SettingsError
 from .speeds import SpeedsError, parse_speeds
+from .limits import MAX_STARTS
+from .starts import START_LIMITS
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
 ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant", "starts", "seed")
@@ -124,6 +126,8 @@ class StudyConfig:
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise StudyConfigError(f"{key}: must be a whole number >= 0, got {value!r}")
+        if self.starts > MAX_STARTS:
+            raise StudyConfigError(f"starts: at most {MAX_STARTS} (each a solve of up to {START_LIMITS['max_wall_time']:g} s), got {self.starts!r}")
         if self.starts and self.speeds:
             raise StudyConfigError("starts: not with speeds (a sweep follows one branch of optima)")
         try:

@@ -16,6 +16,7 @@ from ..atomic import write_text
 from ..model import Model
 from ..results.folders import STUDY_FILE, check_target
 from .config import StudyConfig
+from .limits import MAX_WORKERS
 from .tasks import Task, finished_earlier, plan, priorities, run_task, variant_folder
 
 
@@ -70,6 +71,14 @@ def check_scheduler(scheduler: str) -> None:
         raise StudyError(f"scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
 
 
+
+
+def check_workers(workers: int | None) -> None:
+    """Raise StudyError unless ``workers`` (None: one per core) is a count a local cluster can start."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS):
+        raise StudyError(f"workers: must be a whole number in [1, {MAX_WORKERS}] (local worker processes, 150-200 MB each), got {workers!r}")
+
+
 def _client(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
@@ -79,7 +88,8 @@ def _client(scheduler: str | None, workers: int | None):
             return Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S:g}s"), None
         except (OSError, TimeoutError) as exc:
             raise StudyError(f"scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
-    n = workers or os.cpu_count() or 1
+    check_workers(workers)
+    n = workers or min(os.cpu_count() or 1, MAX_WORKERS)
     cluster = LocalCluster(
         n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
     )  # the workers inherit this process's BLAS thread count (optigait/__init__.py)
