@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..model import Model
-from .costs import Cost, CostError, CostTerm, Effort, Metabolic, Tracking
+from .costs import MAX_WEIGHT_RATIO, WEIGHT_RANGE, Cost, CostError, CostTerm, Effort, Metabolic, Tracking
 from .gait_data import TRACKED
 from .terms import DEVICE_WORK_PARTS, Accelerations, DeviceWork, GrfRate, PassiveMoments
 from .winter import winter_data
@@ -44,7 +44,7 @@ class Key:
 REQUIRED, OPTIONAL = "required", "optional"
 COMMON = {
     "type": Key("type", "string", REQUIRED, "the term: one of the types below"),
-    "weight": Key("weight", "number", REQUIRED, "its weight in the sum, > 0"),
+    "weight": Key("weight", "number", REQUIRED, f"its weight in the sum, > 0: in [{WEIGHT_RANGE[0]:g}, {WEIGHT_RANGE[1]:g}] and at least {1 / MAX_WEIGHT_RATIO:g} of the largest"),
     "name": Key("name", "string", OPTIONAL, "its name in the results (default: the type; two terms of one type need names)"),
 }
 

@@ -282,6 +282,40 @@ def named_cost(name: str) -> CostTerm:
         raise CostError(f"cost: unknown cost {name!r} (allowed: {', '.join(COST_FAMILY)}, {METABOLIC})") from None
 
 
+# Weights that make the objective vanish in floating point are refused (docs/costs.md, "What a
+# weight may be"). The objective is scaled to 1 at the guess (solve.objective_scale), so a
+# weight's own size matters only where a weighted term, its gradient or its Hessian leaves
+# float64's range (2.2e-308 to 1.8e308): 1e-300 put the objective at the guess under that
+# scaling's 1e-300 floor, and IPOPT, seeing an objective of 1e-300, stopped at a point worse
+# than its start. The range leaves 200 orders for the terms and their derivatives.
+WEIGHT_RANGE = (1e-100, 1e100)
+# Float64 keeps 16 digits (epsilon 2.2e-16) and IPOPT resolves the objective, scaled to 1, to
+# its tolerance (1e-6 by default): a term weighted 1e-12 of another moves the objective by more
+# than the tolerance only where its raw value is 1e6 times the other's, and one 1e-16 of it is
+# lost in the sum's rounding. The raw terms span 1.6e-7 (effort p = 10 at J2's optimum) to 4.3e3
+# (accelerations) at 15 intervals (every term type at the tracking guess and J2's optimum,
+# 2026-12-22), so 1e12 still lets any term be weighted up to the size of any other.
+MAX_WEIGHT_RATIO = 1e12
+
+
+def check_weights(terms: tuple[CostTerm, ...]) -> None:
+    """Raise CostError naming ``terms[i].weight`` for a weight outside WEIGHT_RANGE, or the
+    lightest one when the weights span more than MAX_WEIGHT_RATIO. A weight of 0 (the tracking
+    problem's effort switched off, ``tracking_effort_weight = 0``) is no term."""
+    low, high = WEIGHT_RANGE
+    for i, t in enumerate(terms):
+        w = t.weight
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not (w == 0 or low <= w <= high):
+            raise CostError(f"terms[{i}].weight: must be 0 or in [{low:g}, {high:g}] (the objective vanishes or overflows in float64 beyond), got {w!r}")
+    weighted = [(t.weight, i) for i, t in enumerate(terms) if t.weight > 0]
+    if weighted and max(weighted)[0] > MAX_WEIGHT_RATIO * min(weighted)[0]:
+        (light, i), (heavy, j) = min(weighted), max(weighted)
+        raise CostError(
+            f"terms[{i}].weight: {light:g} is below {1 / MAX_WEIGHT_RATIO:g} times terms[{j}]'s {heavy:g}: "
+            "float64 and IPOPT's tolerance cannot resolve it beside the heavier term"
+        )
+
+
 @dataclass(frozen=True)
 class Cost:
     """A named weighted sum of terms: the objective sum_i weight_i * scale_i * term_i."""
@@ -296,6 +330,7 @@ class Cost:
         for i, t in enumerate(self.terms):
             if not isinstance(t, CostTerm):
                 raise CostError(f"terms[{i}]: not a cost term (optigait.terms), got {t!r}")
+        check_weights(self.terms)
         names = [t.name for t in self.terms]
         for i, n in enumerate(names):
             if n in names[:i]:  # the repeat is the one to rename

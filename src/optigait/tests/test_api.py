@@ -35,7 +35,7 @@ def test_a_failed_solve_is_sealed_until_unsealed(solved, tmp_path):
 @pytest.mark.parametrize("kwargs, field, words", [
     ({"cost": "J9"}, "cost", "unknown cost 'J9'"),
     ({"max_grf": 0.5}, "max_grf", "must be > 1 body weight"),
-    ({"intervals": 3}, "intervals", "whole number of intervals >= 5"),
+    ({"intervals": 3}, "intervals", "whole number of intervals in [5, 2000]"),
     ({"set": {"joints.knee.phi_max": "abc"}}, "set", "joints.knee.phi_max: cannot read 'abc'"),
     ({"set": ["contact.tension=sometimes"]}, "set", "unknown law 'sometimes'"),
     ({"guess": "no/such/folder"}, "guess", "not found"),

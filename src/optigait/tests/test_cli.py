@@ -65,7 +65,7 @@ def test_predict_help_gives_unit_and_default_of_every_option():
             assert str(a.default) in text, a.option_strings
     helps = {a.option_strings[0]: a.help for a in options}
     assert helps["--speed"] == "average walking speed [m/s], allowed (0, 5] (default 1.1 m/s)"
-    assert helps["--tol"].endswith("(default 1e-06)") and "at least 5 (default 50)" in helps["--intervals"]
+    assert helps["--tol"].endswith("(default 1e-06)") and "5 to 2000 (default 50)" in helps["--intervals"]
 
 
 def test_solve_options_are_the_settings_declaration():

@@ -45,9 +45,9 @@ def test_the_error_carries_the_field_and_each_front_end_spells_it(name):
 
 def test_an_old_spelling_is_named_as_typed():
     args = cli.build_parser().parse_args(["predict", "--nodes", "4", "--out", "x"])
-    with pytest.raises(cli.UsageError, match=r"^--nodes: must be a whole number of intervals >= 5, got 4$"):
+    with pytest.raises(cli.UsageError, match=r"^--nodes: must be a whole number of intervals in \[5, 2000\], got 4$"):
         cli._settings(args)
-    with pytest.raises(StudyConfigError, match=r"^intervals: must be a whole number of intervals >= 5"):
+    with pytest.raises(StudyConfigError, match=r"^intervals: must be a whole number of intervals in \[5, 2000\]"):
         config_from_dict({"intervals": 4})
     assert config_from_dict({"intervals": 12}).settings().intervals == 12 == config_from_dict({"nodes": 12}).settings().intervals
     with pytest.raises(StudyConfigError, match="intervals: the same setting as nodes"):
