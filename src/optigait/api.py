@@ -137,9 +137,11 @@ def _comparison_files(sol: Solution, figures: bool) -> dict:
 
 
 # ---------------------------------------------------------------------------------- inputs
-def model_of(params: str | Path | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None):
+def model_of(params: str | Path | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None, expert: bool = False):
     """(Model, Variant): the parameter file (default: packaged) with the variant file and
-    ``set`` overrides ("NAME=VALUE" strings, or a {NAME: VALUE} dict) applied in that order."""
+    ``set`` overrides ("NAME=VALUE" strings, or a {NAME: VALUE} dict) applied in that order.
+    ``expert``: the model is not held to the ranges a person or device can have (the packaged
+    parameter file's [<table>.range] tables); its record in solution.json says expert."""
     from .model import Model, ParameterError, load_parameters
     from .model.variants import Variant, load_variant, with_assignments
 
@@ -152,8 +154,10 @@ def model_of(params: str | Path | None = None, variant: str | Path | None = None
         chosen = with_assignments(from_file, assignments)
     except ParameterError as exc:
         raise InputError("set", str(exc)) from None
+    if not isinstance(expert, bool):
+        raise InputError("expert", f"must be True or False, got {expert!r}")
     try:
-        base = load_parameters(params)
+        base = load_parameters(params, expert=expert)
     except ParameterError as exc:
         raise InputError("params", str(exc)) from None
     try:
@@ -290,7 +294,7 @@ def predict(
     cost=None, *, speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None,
     set: Iterable[str] | dict | None = None, params: str | Path | None = None, guess=None, baseline=None,
     max_grf: float | None = None, cycle: str | None = None, p: float | None = None, weighting: str | None = None,
-    cost_file: str | Path | None = None, progress: TextIO | None = None, **settings,
+    cost_file: str | Path | None = None, expert: bool = False, progress: TextIO | None = None, **settings,
 ) -> Solution:
     """Predict gait from an optimality principle: ``cost`` J1..J8 (default J4), "metabolic", or a
     ``Cost`` (a weighted sum of terms: ``optigait.terms``); ``p``, ``weighting``: a custom
@@ -299,10 +303,11 @@ def predict(
     tracking solve that does not converge raises ``TrackingNotConverged`` before any prediction);
     ``baseline``: the unchanged model's solution of the same cost, compared with the
     prediction. Other settings by name (``scheme``, ``tolerance``, ``max_iterations``,
-    ``refine_from``, ``tracking_effort_weight``); ``progress``: a stream for progress lines."""
+    ``refine_from``, ``tracking_effort_weight``); ``expert``: a model beyond the ranges a person
+    or device can have (model_of); ``progress``: a stream for progress lines."""
     from . import pipeline  # here, not at the top: the input checks above it stay fast
 
-    model, chosen = model_of(params, variant, set)
+    model, chosen = model_of(params, variant, set, expert)
     s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
     solve_cycle = _cycle(model, s, chosen)
     costs = costs_of(cost, p, weighting, cost_file, model)
@@ -330,7 +335,7 @@ def predict(
 def track(
     *, data: Iterable[str | Path] | None = None, map: str | Path | None = None, cycle_duration: float | None = None,
     cycle_start: float | None = None, speed: float | None = None, intervals: int | None = None, variant: str | Path | None = None, set: Iterable[str] | dict | None = None,
-    params: str | Path | None = None, cycle: str | None = None, progress: TextIO | None = None, **settings,
+    params: str | Path | None = None, cycle: str | None = None, expert: bool = False, progress: TextIO | None = None, **settings,
 ) -> Solution:
     """Track Winter's normative data (default: at its speed and cycle time), or your own
     (``data``: .mot/.sto/.csv files sharing one time column; ``map``: the TOML that maps
@@ -338,7 +343,7 @@ def track(
     Data the model cannot be (an angle beyond its joint range, e.g. a sign flip) are refused."""
     from . import pipeline
 
-    model, chosen = model_of(params, variant, set)
+    model, chosen = model_of(params, variant, set, expert)
     s = settings_of(speed=speed, intervals=intervals, cycle=cycle, **settings)
     _cycle(model, s, chosen)
     if data is None and (map is not None or cycle_duration is not None or cycle_start is not None):
@@ -420,7 +425,7 @@ def study(config: str | Path | dict | None = None, *, out: str | Path, workers: 
 
 
 def sweep(speeds, *, cost: str | Iterable[str] | None = None, cost_file: str | Path | None = None, out: str | Path, variant: str | Path | None = None,
-          set: Iterable[str] | dict | None = None, workers: int | None = None, scheduler: str | None = None,
+          set: Iterable[str] | dict | None = None, expert: bool = False, workers: int | None = None, scheduler: str | None = None,
           progress: TextIO | None | str = "stdout", command: str | None = None, **settings) -> StudyResult:
     """Predictions over a range of speeds ("0.8:1.6:0.1", "0.8,1.0", or numbers), each speed
     from its neighbour's solution, as a study of one chain per cost."""
@@ -431,12 +436,12 @@ def sweep(speeds, *, cost: str | Iterable[str] | None = None, cost_file: str | P
         values = parse_speeds(speeds if isinstance(speeds, str) else ",".join(f"{v:g}" for v in speeds))
     except SpeedsError as exc:
         raise InputError("speeds", str(exc)) from None
-    model, chosen = model_of(None, variant, set)  # a sweep solves the packaged model (its workers rebuild it)
+    model, chosen = model_of(None, variant, set, expert)  # a sweep solves the packaged model (its workers rebuild it)
     s = settings_of(**settings)
     _cycle(model, s, chosen)
     costs, weighted = _study_costs(cost, cost_file)
     try:
-        cfg = StudyConfig(solve=s, costs=costs, weighted=weighted, speeds=values, base=chosen)
+        cfg = StudyConfig(solve=s, costs=costs, weighted=weighted, speeds=values, base=chosen, expert=expert)
     except StudyConfigError as exc:  # the costs are all that is left to check
         _raise_for_cost_file(exc, cost_file)
         raise InputError("cost", str(exc).removeprefix("costs: ")) from None

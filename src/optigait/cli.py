@@ -33,7 +33,7 @@ def _api_call(func, *args, given: dict | None = None, **kwargs):
 
 
 def _model_inputs(args: argparse.Namespace) -> dict:
-    return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set}
+    return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set, "expert": args.expert}
 
 
 def _model_and_variant(args: argparse.Namespace):
@@ -351,7 +351,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     folder = _out_folder(args.out)
     settings = {f.name: getattr(args, f.name) for f in FIELDS if f.flag and f.name != "speed"}
     result = _api_call(
-        api.sweep, args.speeds, cost=args.cost, cost_file=args.cost_file, out=folder, variant=args.variant, set=args.set, workers=args.workers,
+        api.sweep, args.speeds, cost=args.cost, cost_file=args.cost_file, out=folder, variant=args.variant, set=args.set, expert=args.expert, workers=args.workers,
         scheduler=args.scheduler, command=_command_line(args), given=args.given, **settings,
     )
     return _study_done(result, "sweep")
@@ -416,6 +416,11 @@ def _add_model_options(p: argparse.ArgumentParser, params: bool = True) -> None:
         help="override one parameter by its parameter-file name [in any unit of its dimension, or x<factor>]: "
         "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5, muscles.soleus_r.paralysed=true, "
         "devices.afo_r.stiffness=200N*m/rad, segments.foot_r.mass=0.8kg, body.mass_scale=1.2; repeatable, after --variant (default: none)",
+    )
+    p.add_argument(
+        "--expert", action="store_true",
+        help="do not hold the model to the ranges a person or device can have (the parameter file's [<table>.range] tables, "
+        "docs/usage.md); solution.json records it (default: off)",
     )
 
 

@@ -77,7 +77,7 @@ class Field:
         return spelled or self.name
 
     def allowed(self) -> str:
-        """The allowed values in words: "(0, 5] m/s", "a whole number of intervals >= 5"."""
+        """The allowed values in words: "(0, 5] m/s", "a whole number of intervals in [5, 2000]"."""
         if self.choices:
             return ", ".join(self.choices)
         if self.kind is int:

@@ -34,8 +34,9 @@ def solution_model(sol: Solution) -> Model | None:
     """The model a saved solution was made with, rebuilt from its variant record when that
     gives its parameter digest (None: it does not, e.g. a custom parameter file)."""
     record = sol.meta.get("variant") or {"name": "baseline"}
+    expert = bool(((sol.meta.get("model") or {}).get("parameters") or {}).get("expert", False))  # made in expert mode
     try:
-        model = Model(variant_from_dict(record, "variant").apply(load_parameters()))
+        model = Model(variant_from_dict(record, "variant").apply(load_parameters(expert=expert)))
     except ParameterError:
         return None
     return model if model.params.digest() == sol.meta.get("model", {}).get("digest") else None

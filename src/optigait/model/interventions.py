@@ -58,6 +58,33 @@ def default_joint(device_name: str) -> str:
     return f"{DEVICE_KINDS[kind]}_{side}" if kind in DEVICE_KINDS and side in SIDES else ""
 
 
+# a device's fields and their dimensions (the joint is a name)
+DEVICE_DIMS = {"joint": "joint", "stiffness": "rotational stiffness", "damping": "rotational damping", "neutral": "angle"}
+# What a device can have: field -> (low, high, unit). Stiffness: ankle-foot orthoses from
+# flexible polypropylene (under 1 N m/deg) to carbon (5-10 N m/deg; Totah et al. 2019, Gait Posture
+# 69:101-111, a review of AFO stiffness, not re-checked here) and prosthetic ankles, whose
+# stiffness is set near the biological ankle's quasi-stiffness in stance (about 5-10 N m/deg at
+# 75 kg): 1500 N m/rad (26 N m/deg) is over twice the stiffest. Damping: ours, 20 N m s/rad is
+# ten times the below-knee prosthesis example's. Neutral: within the widest joint range.
+DEVICE_RANGES = {"stiffness": (0.0, 1500.0, "N*m/rad"), "damping": (0.0, 20.0, "N*m*s/rad"), "neutral": (-120.0, 120.0, "deg")}
+DEVICE_SOURCE = "AFO and prosthesis stiffness (Totah et al. 2019), ours for damping"
+
+
+def check_devices(params: Parameters) -> None:
+    """Raise ParameterError naming the first device field outside DEVICE_RANGES."""
+    from .parameters import ParameterError
+    from .ranges import Range
+    from .units import to_si
+
+    for name, device in params.devices.items():
+        for key, (low, high, unit) in DEVICE_RANGES.items():
+            per_unit = to_si(1.0, unit, DEVICE_DIMS[key])
+            problem = Range(low * per_unit, high * per_unit, unit, per_unit, DEVICE_SOURCE).problem(getattr(device, key))
+            if problem:
+                raise ParameterError(f"field 'devices.{name}.{key}': {problem}")
+
+
+
 def set_device(params: Parameters, name: str, key: str, new_value) -> Parameters:
     """A device field; the device is made on first mention (all numbers 0), at the joint its
     name says (``afo_r``: ankle_r) until ``joint`` says otherwise."""

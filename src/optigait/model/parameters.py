@@ -194,6 +194,9 @@ class Parameters:
     # pull. Removed (an amputation): excitation 0 and no force on the skeleton at all.
     paralysed: tuple[str, ...] = ()
     removed: tuple[str, ...] = ()
+    # expert mode: the ranges a person or device can have (model/ranges.py) are not applied;
+    # left out of to_dict() when off, so every model, result and cache made before stays
+    expert: bool = False
     source: str = field(default="", compare=False)
 
     def segment(self, name: str, side: str | None = None) -> Segment:
@@ -252,7 +255,7 @@ class Parameters:
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         d.pop("source")
-        for key in INTERVENTION_FIELDS:
+        for key in (*INTERVENTION_FIELDS, "expert"):
             if not d[key]:
                 d.pop(key)
         return d
@@ -327,8 +330,18 @@ _CONTACT_DIMS = {
     "sole_y": "length",
     "tension_smoothing": "dimensionless",
 }
+# every table's numbers and their dimensions (model/ranges.py reads its ranges with them)
+TABLE_DIMS = {
+    "environment": {"gravity": "acceleration"}, "segments": _SEGMENT_DIMS, "joints": _JOINT_DIMS, "muscle_model": _MUSCLE_MODEL_DIMS,
+    "muscles": _MUSCLE_DIMS, "contact": {**_CONTACT_DIMS, "n_elements": "dimensionless"}, "metabolics": _METABOLIC_DIMS,
+}
 # contact.tension: what eq. (2) does when a penetrating element rises faster than 1/damping
 TENSION_LAWS = ("none", "paper")
+
+
+# a table's keys that are not its values: its units, its source and the packaged file's ranges
+# (model/ranges.py; always the packaged file's, so a copy's are not read)
+_NOT_VALUES = ("units", "source", "range")
 
 
 def _table(doc: dict, key: str, where: str) -> dict:
@@ -381,12 +394,13 @@ def _units(tab: dict, name: str) -> dict:
 
 def _flat_table(tab: dict, dims: dict[str, str], name: str, extra: tuple[str, ...] = ()) -> dict:
     """A table whose fields are the quantities themselves, next to its ``units``."""
-    row = {k: v for k, v in tab.items() if k not in ("units", "source", *extra)}
+    row = {k: v for k, v in tab.items() if k not in (*_NOT_VALUES, *extra)}
     return _read_row(row, dims, _units(tab, name), name)
 
 
-def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
-    """Build and validate parameters from a parsed parameter document."""
+def parameters_from_dict(doc: dict, origin: str = "<dict>", expert: bool = False) -> Parameters:
+    """Build and validate parameters from a parsed parameter document (``expert``: without the
+    ranges a person can have)."""
     model = _table(doc, "model", origin)
     env = _table(doc, "environment", origin)
     grav = env.get("gravity")
@@ -425,6 +439,7 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>") -> Parameters:
         muscles=muscles,
         contact=contact,
         metabolics=_metabolics(_table(doc, "metabolics", origin)),
+        expert=expert,
         source=origin,
     )
     validate(params)
@@ -460,7 +475,7 @@ def _records(doc: dict, key: str, names: tuple[str, ...], dims: dict[str, str], 
 
 def _no_unknown(tab: dict, known: tuple[str, ...], name: str, what: str) -> None:
     for key in tab:
-        if key not in known and key not in ("units", "source"):
+        if key not in known and key not in _NOT_VALUES:
             raise ParameterError(f"field '{name}.{key}': unknown {what} (allowed: {', '.join(known)})")
 
 
@@ -474,8 +489,9 @@ def _nonnegative(value: float, path: str) -> None:
         raise ParameterError(f"field '{path}': must be >= 0, got {value!r}")
 
 
-def validate(p: Parameters) -> None:
-    """Physical admissibility; raises ParameterError naming the first bad field."""
+def validate(p: Parameters, human: bool = True) -> None:
+    """Physical admissibility, then (``human``, and not in expert mode) the ranges a person or
+    device can have (model/ranges.py); raises ParameterError naming the first bad field."""
     _positive(p.gravity, "environment.gravity")
     for name, s in {**p.segments, **p.sided_segments}.items():
         _positive(s.mass, f"segments.{name}.mass")
@@ -514,6 +530,10 @@ def validate(p: Parameters) -> None:
         _nonnegative(getattr(c, key), f"contact.{key}")
     if not c.toe_x > c.heel_x:
         raise ParameterError("field 'contact.toe_x': must be ahead of heel_x")
+    if human:
+        from .ranges import check_ranges
+
+        check_ranges(p)
 
 
 def _validate_interventions(p: Parameters) -> None:
@@ -543,8 +563,9 @@ def _validate_metabolics(e: Metabolics) -> None:
             raise ParameterError(f"field 'metabolics.fast_twitch.{g}': must be a fraction in [0, 1], got {f!r}")
 
 
-def load_parameters(path: str | Path | None = None) -> Parameters:
-    """Read a parameter file; ``None`` reads the packaged gait2d 2010 parameters."""
+def load_parameters(path: str | Path | None = None, expert: bool = False) -> Parameters:
+    """Read a parameter file; ``None`` reads the packaged gait2d 2010 parameters. ``expert``:
+    the model is not held to the ranges a person can have (model/ranges.py)."""
     if path is None:
         res = resources.files("optigait.model").joinpath("data", DEFAULT_FILE)
         text = res.read_text(encoding="utf-8")
@@ -559,7 +580,7 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"parameter file '{origin}': not valid TOML ({exc})") from None
-    return parameters_from_dict(doc, origin)
+    return parameters_from_dict(doc, origin, expert)
 
 
 def default_parameter_text() -> str:
@@ -590,9 +611,10 @@ def parameters_from_record(record: dict, origin: str = "<record>") -> Parameters
             devices={k: Device(**v) for k, v in record.get("devices", {}).items()},
             paralysed=tuple(record.get("paralysed", ())),
             removed=tuple(record.get("removed", ())),
+            expert=bool(record.get("expert", False)),
             source=origin,
         )
     except (KeyError, TypeError, AttributeError) as exc:
         raise ParameterError(f"{origin}: not a complete parameter record ({type(exc).__name__}: {exc})") from None
-    validate(params)
+    validate(params, human=False)  # what was solved: a folder made before the ranges existed still loads
     return params

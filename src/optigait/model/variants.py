@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .interventions import FLAGS, scale_body, set_device, set_flag, set_record
+from .interventions import DEVICE_DIMS, FLAGS, scale_body, set_device, set_flag, set_record
 from .parameters import (
     _CONTACT_DIMS,
     _JOINT_DIMS,
@@ -96,7 +96,6 @@ class Variant:
         return {"name": self.name, "description": self.description, "set": {o.path: o.text for o in self.overrides}}
 
 
-_DEVICE_DIMS = {"joint": "joint", "stiffness": "rotational stiffness", "damping": "rotational damping", "neutral": "angle"}
 _BODY_DIMS = {"mass_scale": "factor", "height_scale": "factor"}
 # body.height_scale keeps the standing hip height (0.95 m unscaled) inside the gait bounds
 # of the hip height (problem/bounds.py TRUNK_Y, 0.5-1.3 m) and standing's (0.5-1.2 m)
@@ -142,9 +141,9 @@ def _dims(path: str) -> tuple[str, str]:
     if head == "devices" and len(parts) == 3:
         if not _DEVICE_NAME.match(parts[1]):
             raise ParameterError(f"{path}: a device name is letters, digits, '_' or '-', starting with a letter")
-        if parts[2] not in _DEVICE_DIMS:
-            raise ParameterError(f"{path}: unknown field {parts[2]!r} (allowed: {', '.join(_DEVICE_DIMS)})")
-        return _DEVICE_DIMS[parts[2]], head
+        if parts[2] not in DEVICE_DIMS:
+            raise ParameterError(f"{path}: unknown field {parts[2]!r} (allowed: {', '.join(DEVICE_DIMS)})")
+        return DEVICE_DIMS[parts[2]], head
     if head in _FLAT and len(parts) == 2:
         if parts[1] not in _FLAT[head]:
             raise ParameterError(f"{path}: unknown field {parts[1]!r} (allowed: {', '.join(_FLAT[head])})")

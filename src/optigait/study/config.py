@@ -30,6 +30,8 @@
     weight = 1.0
     p = 2
 
+    expert = false         # true: the models are not held to the ranges a person or device can
+                           # have (model/ranges.py); each solution.json records it
     [[variants]]           # optional model variants; the whole protocol runs for each,
     name = "knee-limit-0"  # beside the packaged model ("baseline", always included)
     [variants.set]
@@ -65,7 +67,7 @@ from .limits import MAX_STARTS
 from .starts import START_LIMITS
 
 SETTING_KEYS = {key: f.name for f in FIELDS if f.key for key in (f.key, *f.key_aliases)}  # study key -> Settings field
-ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant", "starts", "seed")
+ALLOWED_KEYS = tuple(f.key for f in FIELDS if f.key) + ("first", "costs", "guesses", "custom", "variants", "speeds", "variant", "starts", "seed", "expert")
 # keys a speed sweep does not use: every speed has its own speed, and its guess is its neighbour's solution
 NOT_WITH_SPEEDS = ("speed", "first", "guesses", "variants")
 CUSTOM_KEYS = ("name", "p", "weighting")
@@ -99,8 +101,11 @@ class StudyConfig:
     starts: int = 0  # further starts per cost besides the protocol's guesses (starts.py, landscape.py)
     seed: int = 0  # of those starts: the same seed gives the same starts
     weighted: tuple[dict, ...] = ()  # weighted sums of terms: cost tables (name, source, terms), files read
+    expert: bool = False  # the models are not held to the ranges a person or device can have (model/ranges.py)
 
     def __post_init__(self):
+        if not isinstance(self.expert, bool):
+            raise StudyConfigError(f"expert: must be true or false, got {self.expert!r}")
         known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom} | {w["name"] for w in self.weighted}
         self._check_weighted()
         names = [c.name for c in self.custom]
@@ -131,7 +136,7 @@ class StudyConfig:
         if self.starts and self.speeds:
             raise StudyConfigError("starts: not with speeds (a sweep follows one branch of optima)")
         try:
-            choose_cycle(self.base.apply(load_parameters()), self.solve.cycle, one_sided_entries(self.base))
+            choose_cycle(self.base.apply(self._parameters()), self.solve.cycle, one_sided_entries(self.base))
         except ParameterError as exc:
             raise StudyConfigError(f"variant ({self.base.name}): {exc}") from None
         except SettingsError as exc:  # cycle = "half" with one leg changed
@@ -142,7 +147,7 @@ class StudyConfig:
                 raise StudyConfigError(f"variants[{i}].name: {name!r} is taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
             v = self.variants[i]
             try:
-                choose_cycle(v.apply(load_parameters()), self.solve.cycle, one_sided_entries(v))
+                choose_cycle(v.apply(self._parameters()), self.solve.cycle, one_sided_entries(v))
             except ParameterError as exc:
                 raise StudyConfigError(f"variants[{i}] ({name}): {exc}") from None
             except SettingsError as exc:  # cycle = "half" with one leg changed
@@ -195,8 +200,11 @@ class StudyConfig:
             return self.base
         raise KeyError(name)
 
+    def _parameters(self):
+        return load_parameters(expert=self.expert)
+
     def model(self, variant: str = BASELINE) -> Model:
-        return Model(self.variant(variant).apply(load_parameters()))
+        return Model(self.variant(variant).apply(self._parameters()))
 
     def settings(self) -> Settings:
         return self.solve
@@ -235,6 +243,8 @@ class StudyConfig:
         del d["speeds"], d["base"]
         if not self.starts:  # left out at their defaults: studies made before starts existed keep their digest
             del d["starts"], d["seed"]
+        if not self.expert:  # likewise
+            del d["expert"]
         del d["weighted"]
         if self.base.overrides or self.base.name != BASELINE:
             d["variant"] = self.base.to_dict()

@@ -155,8 +155,8 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, seeds):
     [
         ("colour = 1\n", "colour: unknown key"),
         ('costs = ["J2", "J11"]\n', "costs: the family does not define 'J11'"),
-        ("nodes = 2\n", "nodes: must be a whole number of intervals >= 5"),
-        ("max_iterations = 0\n", "max_iterations: must be a whole number of iterations >= 1"),
+        ("nodes = 2\n", "nodes: must be a whole number of intervals in [5, 2000]"),
+        ("max_iterations = 0\n", "max_iterations: must be a whole number of iterations in [1, 100000]"),
         ('guesses = ["J7"]\n', "guesses: 'J7' is not allowed"),
         ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
         ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
