@@ -264,8 +264,9 @@ class Parameters:
         """A short hash of every number the model uses, for checking that a trajectory belongs
         to this model, and as the key of caches and finished study solves. The metabolic
         numbers are in it too: they change the metabolic cost, its optima and the cost of
-        transport, so a changed metabolic parameter must not find a solve made without it."""
-        text = json.dumps(self.to_dict(), sort_keys=True)
+        transport, so a changed metabolic parameter must not find a solve made without it.
+        Expert mode is not a number: the same numbers with and without it are one model."""
+        text = json.dumps({k: v for k, v in self.to_dict().items() if k != "expert"}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -85,6 +85,7 @@ def test_the_api_refuses_the_ranges_naming_set_and_expert_lifts_them_into_the_re
     model, _ = model_of(set={"joints.knee.phi_max": "400deg"}, expert=True)
     record = model.params.to_dict()  # what solution.json holds under model.parameters
     assert record["expert"] is True and parameters_from_record(record).expert
+    assert load_parameters(expert=True).digest() == load_parameters().digest()  # the same numbers, one model
     assert "expert" not in load_parameters().to_dict() and load_parameters().digest() == "86261b8dc6a8dd71"
 
 
