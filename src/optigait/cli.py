@@ -33,7 +33,7 @@ def _api_call(func, *args, given: dict | None = None, **kwargs):
 
 
 def _model_inputs(args: argparse.Namespace) -> dict:
-    return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set}
+    return {"params": getattr(args, "params", None), "variant": args.variant, "set": args.set, "expert": args.expert}
 
 
 def _model_and_variant(args: argparse.Namespace):
@@ -351,7 +351,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     folder = _out_folder(args.out)
     settings = {f.name: getattr(args, f.name) for f in FIELDS if f.flag and f.name != "speed"}
     result = _api_call(
-        api.sweep, args.speeds, cost=args.cost, cost_file=args.cost_file, out=folder, variant=args.variant, set=args.set, workers=args.workers,
+        api.sweep, args.speeds, cost=args.cost, cost_file=args.cost_file, out=folder, variant=args.variant, set=args.set, expert=args.expert, workers=args.workers,
         scheduler=args.scheduler, command=_command_line(args), given=args.given, **settings,
     )
     return _study_done(result, "sweep")
@@ -417,6 +417,11 @@ def _add_model_options(p: argparse.ArgumentParser, params: bool = True) -> None:
         "joints.knee.phi_max=0deg, muscle_model.t_act=10ms, muscles.vasti.f_max=x0.5, muscles.soleus_r.paralysed=true, "
         "devices.afo_r.stiffness=200N*m/rad, segments.foot_r.mass=0.8kg, body.mass_scale=1.2; repeatable, after --variant (default: none)",
     )
+    p.add_argument(
+        "--expert", action="store_true",
+        help="do not hold the model to the ranges a person or device can have (the parameter file's [<table>.range] tables, "
+        "docs/usage.md); solution.json records it (default: off)",
+    )
 
 
 def _add_setting_options(p: argparse.ArgumentParser, defaults: dict[str, str] | None = None, skip: tuple[str, ...] = ()) -> None:
@@ -440,6 +445,13 @@ def _add_solve_options(p: argparse.ArgumentParser, out_default: str | None, defa
     p.add_argument("--json", action="store_true", help="print solution.json to standard output (default: off)")
     p.add_argument("--no-figures", action="store_true", help="do not draw figures (default: draw them)")
     p.set_defaults(given={})
+
+
+def _add_cluster_options(p: argparse.ArgumentParser) -> None:
+    from .study.limits import MAX_WORKERS
+
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help=f"local workers, 1 to {MAX_WORKERS} (default: one per core)")
 
 
 def _add_predict_parser(sub) -> None:
@@ -470,8 +482,7 @@ def _add_sweep_parser(sub) -> None:
     _add_setting_options(p, skip=("speed",))  # every speed of the sweep is its own
     _add_model_options(p, params=False)
     p.add_argument("--out", required=True, help="sweep folder: solves/<cost>-at-<speed>/, speeds.csv, figures/, report.html (required)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.set_defaults(func=cmd_sweep, given={}, speed=default_setting("speed"))
 
 
@@ -529,8 +540,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("study", help="the paper's study on Dask: every cost from two guesses, figures, report")
     p.add_argument("--config", help="study file (TOML); default: the paper's protocol")
     p.add_argument("--out", default="out/study", help="study folder (default out/study)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.add_argument("--report-only", metavar="DIR", help="rebuild figures and report of a study folder")
     p.set_defaults(func=cmd_study)
 
@@ -539,12 +549,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("landscape", help="how many optima: one cost from its paper's guess and N further starts, on Dask")
     p.add_argument("--cost", help=f"cost: J1..J8 or metabolic (default {FIRST_COST})")
     p.add_argument("--cost-file", metavar="FILE", help="a cost file instead: a weighted sum of terms (docs/costs.md) (default: none)")
-    p.add_argument("--starts", type=int, required=True, help="further starts besides the tracking guess [1], >= 1 (required)")
+    from .study.limits import MAX_STARTS
+
+    p.add_argument("--starts", type=int, required=True, help=f"further starts besides the tracking guess [1], 1 to {MAX_STARTS} (required)")
     p.add_argument("--seed", type=int, default=0, help="seed of the starts [1]: the same seed, the same starts (default %(default)s)")
     _add_setting_options(p)
     p.add_argument("--out", required=True, help="landscape folder: solves/, landscape.csv, summary.csv, figures/, report.html (required)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local workers (default: one per core)")
+    _add_cluster_options(p)
     p.set_defaults(func=cmd_landscape, given={})
 
     _add_result_parsers(sub)
