@@ -25,7 +25,7 @@ from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
-from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
+from .solve import FAR_START_IPOPT, WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
 
@@ -327,7 +327,8 @@ def _track_from_data(model: Model, s: Settings, w: GaitData, cost, progress, lab
         hold_point("tracking guess")
         guess = data_guess(model, span * s.intervals, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()
-        return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track")
+        return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track",
+                          ipopt=FAR_START_IPOPT)
 
 
 def cached_tracking(model: Model, settings: Settings, progress: TextIO | None = sys.stderr) -> tuple[Solution, Path]:

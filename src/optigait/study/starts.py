@@ -25,14 +25,16 @@ import numpy as np
 
 from ..model import Model
 from ..results import Solution
+from ..solve import FAR_START_IPOPT
 
 KINDS = ("perturb", "phase", "cost", "own")
-# A start that runs away is stopped and counted as not converged rather than holding a worker:
-# the protocol's solves take 100-300 iterations and 2-8 s at 50 intervals (J1 up to 430
-# iterations); 1000 iterations is more than twice the slowest, 60 s of wall time more than
-# seven times the slowest solve. Some perturbed starts fall into iterations of over a second
-# each (J1 at 50 intervals: 210 iterations in 302 s, 2026-12-18): the time limit stops those.
-START_LIMITS = {"max_iter": 1000, "max_wall_time": 60.0}
+# A seeded start is far from feasibility: MUMPS's scaling afresh at every factorisation
+# (solve.FAR_START_IPOPT), which removes the iterations of over a second each that 76 of 256
+# starts fell into under IPOPT's default (studies/landscape.toml, 2026-12-18: J1 at 50 intervals
+# 210 iterations in 302 s). Only iterations limit a start, never seconds: a wall-clock limit made
+# the same seed give other results on a busier machine. The protocol's solves take 100-300
+# iterations at 50 intervals (J1 up to 430): 1000 is more than twice the slowest.
+START_LIMITS = {"max_iter": 1000, **FAR_START_IPOPT}
 ANGLE_AMPLITUDE_DEG = 5.0  # per harmonic: Winter's SDs of the joint angles are 3-7 deg
 HARMONICS = 3
 LOG_FACTOR = np.log(2.0)  # excitations and activations times a factor in [1/2, 2]
