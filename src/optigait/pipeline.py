@@ -29,7 +29,7 @@ from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
 from .results.solution import META_FILE, TRAJECTORY_FILE
 from .settings import Settings, SettingsError  # noqa: F401  (SettingsError: imported from here by callers)
-from .solve import WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
+from .solve import FAR_START_IPOPT, WARM_START, SolveResult, check_interrupt, deferred_interrupt, hold_point, solve
 from .transcription import SCHEMES, Trajectory, Transcription
 
 
@@ -331,7 +331,8 @@ def _track_from_data(model: Model, s: Settings, w: GaitData, cost, progress, lab
         hold_point("tracking guess")
         guess = data_guess(model, span * s.intervals, s.speed, span * duration, w, cycle=cycle)
         check_interrupt()
-        return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track")
+        return solve_gait(model, cost, s, guess, progress=progress, label=label, guess_description=f"{w.source} mean kinematics", kind="track",
+                          ipopt=FAR_START_IPOPT)
 
 
 TRACKING_SEAL = "cached.json"  # in a cache entry: what it was solved for and its files' sha256 (cache.write_seal)
