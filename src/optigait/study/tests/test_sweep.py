@@ -16,7 +16,7 @@ from optigait.study.tasks import plan, priorities
 
 # the study tests' solve settings at 15 intervals: tracking, 1.3 m/s and 1.2 m/s converge in
 # 254, 137 and 121 iterations (about 30 s with the local cluster's start)
-SWEEP = ["--speeds", "1.2:1.3:0.1", "--cost", "J2", "--intervals", "15", "--tol", "1e-4", "--max-iter", "400", "--workers", "1"]
+SWEEP = ["--speeds", "1.2:1.3:0.1", "--cost", "J2", "--intervals", "20", "--tol", "1e-4", "--max-iter", "400", "--workers", "1"]
 
 
 def sweep(*args, **kw):
