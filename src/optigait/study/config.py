@@ -132,7 +132,7 @@ class StudyConfig:
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise StudyConfigError(f"{key}: must be a whole number >= 0, got {value!r}")
         if self.starts > MAX_STARTS:
-            raise StudyConfigError(f"starts: at most {MAX_STARTS} (each a solve of up to {START_LIMITS['max_wall_time']:g} s), got {self.starts!r}")
+            raise StudyConfigError(f"starts: at most {MAX_STARTS} (each a solve of up to {START_LIMITS['max_iter']} iterations), got {self.starts!r}")
         if self.starts and self.speeds:
             raise StudyConfigError("starts: not with speeds (a sweep follows one branch of optima)")
         try:

@@ -10,8 +10,8 @@ that the command line's help can name them without importing the study's machine
 # processes. A --scheduler's cluster has its own workers and is not bounded here.
 MAX_WORKERS = 128
 
-# Each start is a solve of up to 60 s (starts.START_LIMITS) and a result folder, and planning
-# one holds 0.57 KB (tracemalloc over tasks.plan of 1000 and 10000 starts, 2026-12-22): 1000
-# starts of a cost are up to 17 hours of one worker; 1000000000 asked for 570 GB before the
-# first solve and was killed.
+# Each start is a solve of up to 1000 iterations (starts.START_LIMITS; 20-40 ms each at 50
+# intervals) and a result folder, and planning one holds 0.57 KB (tracemalloc over tasks.plan
+# of 1000 and 10000 starts, 2026-12-22): 1000 starts of a cost are up to 11 hours of one
+# worker; 1000000000 asked for 570 GB before the first solve and was killed.
 MAX_STARTS = 1000
