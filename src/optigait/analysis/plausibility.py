@@ -3,8 +3,9 @@
 An optimum is only as good as the model's validity where the optimiser takes it: eq. (2) as
 printed lets the ground pull a foot that rises faster than 1 m/s, and IPOPT found and used that
 force (-6.7 BW) in a solve it called converged. Each check below looks at one way a solution can
-leave the physics the model is valid for; ``plausibility`` runs them all on a Solution and its
-own model and returns solution.json's ``plausibility`` record:
+leave the physics the model is valid for, and those of walking.py at whether it is a walk at all
+(duration left inside its bounds, walking's phases, steps and cadence); ``plausibility`` runs
+them all on a Solution and its own model and returns solution.json's ``plausibility`` record:
 
     {"plausible": bool, "findings": [...], "checks": [...]}
 
@@ -14,13 +15,13 @@ and time); ``checks``: every check with its limit, worst value and source, passe
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..model import Model
 from ..problem.bounds import residual_scale
 from ..results import Solution
+from .checks import Limit, at as _at, result as _result
+from .walking import WALKING_LIMITS, walking_checks
 
 # IPOPT's acceptable-level tolerance on the constraint violation (its documented default), for
 # folders that stopped there and do not record it
@@ -30,14 +31,6 @@ DEFAULT_CONSTR_VIOL_TOL = 1e-8
 # recomputing the defects from the saved numbers repeats the solver's own arithmetic in another
 # order: a defect at the tolerance may come out this much (relative) above it
 RECOMPUTE_SLACK = 1e-3
-
-
-@dataclass(frozen=True)
-class Limit:
-    check: str
-    value: float
-    unit: str
-    source: str
 
 
 PULL = Limit(
@@ -70,13 +63,14 @@ DEFECT = Limit(
     "constraint tolerance (IPOPT constr_viol_tol, or acceptable_constr_viol_tol where IPOPT stopped at its "
     "acceptable level): beyond it the trajectory does not obey the model's equations",
 )
-LIMITS = (PULL, FOOT_GRF, DEPTH, JOINT_RANGE, DEFECT)
+LIMITS = (PULL, FOOT_GRF, DEPTH, JOINT_RANGE, DEFECT, *WALKING_LIMITS)
 
 
 def plausibility(model: Model, sol: Solution) -> dict:
     """The verdict on ``sol`` computed with ``model``, the model it was solved with."""
     checks = [
         _pull(model, sol), _foot_grf(model, sol), _depth(model, sol), _joint_range(model, sol), _defect(model, sol),
+        *walking_checks(model, sol),
     ]
     findings = [c for c in checks if not c["passed"]]
     return {"plausible": not findings, "findings": findings, "checks": checks}
@@ -87,17 +81,6 @@ def first_finding(record: dict | None) -> str:
     if not record or "plausible" not in record:
         return "no verdict (no plausibility record)"
     return record["findings"][0]["text"] if record["findings"] else ""
-
-
-def _result(limit: Limit, worst: float, passed: bool, where: str, node: int | None, time: float | None, text: str) -> dict:
-    return {
-        "check": limit.check, "value": float(worst), "limit": limit.value, "unit": limit.unit, "passed": bool(passed),
-        "where": where, "node": node, "time_s": None if time is None else float(time), "text": text, "source": limit.source,
-    }
-
-
-def _at(sol: Solution, k: int) -> str:
-    return f"node {k} (t = {sol.time[k]:.3f} s)"
 
 
 def _element_forces(model: Model, sol: Solution) -> dict[str, np.ndarray]:

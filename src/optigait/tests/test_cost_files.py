@@ -26,10 +26,15 @@ weight = 1e-5
 """
 
 
+# J2 (and this cost) on 10 intervals has a flight phase and ends on the 0.9 s duration bound:
+# the verdict calls it implausible (exit 3); on 12 intervals it walks
+INTERVALS = 12
+
+
 @pytest.fixture(scope="module")
 def guess(model, tmp_path_factory):
     folder = tmp_path_factory.mktemp("cost-files") / "track"
-    sol = track(model, Settings(intervals=10), progress=None)
+    sol = track(model, Settings(intervals=INTERVALS), progress=None)
     assert sol.converged
     sol.save(folder)
     return folder
@@ -39,7 +44,7 @@ def test_a_cost_file_of_two_terms_is_solved_and_records_both(tmp_path, capsys, g
     cost_file = tmp_path / "smooth.toml"
     cost_file.write_text(TWO_TERMS)
     out = tmp_path / "out"
-    r = in_process(capsys, "predict", "--cost-file", cost_file, "--guess", guess, "--intervals", 10, "--out", out, "--no-figures", "--quiet")
+    r = in_process(capsys, "predict", "--cost-file", cost_file, "--guess", guess, "--intervals", INTERVALS, "--out", out, "--no-figures", "--quiet")
     assert r.returncode == 0, r.stderr
     meta = json.loads((out / "solution.json").read_text())
     assert meta["converged"] and meta["problem"]["cost_name"] == "J2 and smoothness"

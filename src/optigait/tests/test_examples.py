@@ -9,7 +9,9 @@ from pathlib import Path
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
-INTERVALS = "10"  # the examples' own default is the paper's 50
+# the examples' own default is the paper's 50; J2 on 10 intervals has a flight phase and ends on the
+# 0.9 s duration bound (implausible: the intervention example's baseline would be refused), on 12 it walks
+INTERVALS = "12"
 
 
 @pytest.fixture(scope="module")

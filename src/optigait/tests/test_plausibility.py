@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 
 from optigait.analysis.plausibility import LIMITS, dynamics_defects, folder_verdict, plausibility
+from optigait.analysis.walking import CADENCE, STEP_LENGTH
 from optigait.model import Model, load_parameters
 from optigait.model.variants import apply_override, parse_assignment
 from optigait.results import load_solution
 from optigait.api import load
-from optigait.results.solution import META_FILE
+from optigait.results.solution import GRF_COLUMNS, META_FILE
 from optigait.tests.commands import in_process
 
 
@@ -136,13 +137,65 @@ def test_the_last_line_and_exit_status_say_the_verdict(solved):
 V090 = Path(__file__).parent / "data" / "v0.9.0-J1-10-intervals"
 
 
-def test_check_reads_a_real_folder_of_v0_9_0(capsys):
+def test_check_reads_a_real_folder_of_v0_9_0_and_finds_it_on_the_duration_bound(capsys):
     """Made by v0.9.0 itself (`optigait predict --cost J1 --nodes 10`; only its guess text was
     edited, to name the cache folder without a developer's path): no plausibility record, no
-    contact.tension, its mesh under the old key "nodes"."""
+    contact.tension, its mesh under the old key "nodes", no duration bounds of its own but the
+    default's. Its J1 on 10 intervals ends on the 0.9 s bound of the half-cycle duration: every
+    other check passes, and the verdict says that one."""
     meta = json.loads((V090 / META_FILE).read_text())
     assert meta["versions"]["optigait"] == "0.9.0" and "plausibility" not in meta and "tension" not in meta["model"]["parameters"]["contact"]
     r = in_process(capsys, "check", V090)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count("ok  ") == len(LIMITS) and r.stdout.strip().endswith("plausible")
-    assert load(V090).plausible is True
+    assert r.returncode == 3, r.stdout + r.stderr
+    assert r.stdout.count("ok  ") == len(LIMITS) - 1 and "FAIL duration_bound: the half-cycle duration ends on its upper bound 0.9 s" in r.stdout
+    assert r.stdout.strip().endswith(f"implausible (1 of {len(LIMITS)} checks failed)")
+    again = load(V090)
+    assert again.plausible is False and [f["check"] for f in again.plausibility["findings"]] == ["duration_bound"]
+
+
+def _grf(sol, name: str) -> np.ndarray:
+    """The saved GRF column ``name``, writable."""
+    return sol.grf[:, GRF_COLUMNS.index(name)]
+
+
+def _findings(model, sol) -> dict:
+    return {f["check"]: f for f in plausibility(model, sol)["findings"]}
+
+
+def test_a_duration_on_its_bound_is_found_and_a_fixed_one_is_not(solved, model):
+    sol = load_solution(solved["J2"], model)
+    assert "duration_bound" not in _findings(model, sol)
+    sol.meta = copy.deepcopy(sol.meta)
+    sol.meta["problem"]["half_cycle_duration_bounds_s"] = [0.3, sol.duration]  # as if the bound had stopped it
+    found = _findings(model, sol)["duration_bound"]
+    assert found["value"] == 0.0 and f"ends on its upper bound {sol.duration:g} s" in found["text"]
+    tracking = load_solution(solved["track"], model)  # tracking fixes the duration at the data's
+    check = next(c for c in plausibility(model, tracking)["checks"] if c["check"] == "duration_bound")
+    assert check["passed"] and "fixed at" in check["text"]
+
+
+def test_feet_that_never_leave_the_ground_are_standing_not_walking(solved, model):
+    sol = load_solution(solved["track"], model)
+    for side in ("r", "l"):
+        _grf(sol, f"grf_y_{side}")[:] = 0.5 * model.params.body_weight
+    found = _findings(model, sol)
+    assert "double support 100 % of the cycle (both feet on the ground all the time: standing)" in found["double_support"]["text"]
+    assert "never leaves the ground" in found["step_length"]["text"] and "flight_phase" not in found
+
+
+def test_a_flight_phase_is_found_where_it_starts(solved, model):
+    sol = load_solution(solved["track"], model)
+    for side in ("r", "l"):
+        _grf(sol, f"grf_y_{side}")[20:23] = 0.0
+    found = _findings(model, sol)["flight_phase"]
+    assert found["node"] == 20 and found["value"] == pytest.approx(6 / 100) and "running, not walking" in found["text"]
+    assert "double_support" not in _findings(model, sol)
+
+
+def test_steps_and_cadence_outside_walking_are_found(solved, model):
+    sol = load_solution(solved["track"], model)
+    sol.states[:, sol.state_names.index("trunk_x")] *= 2.0  # strides twice as long: 1.5 m steps
+    sol.time = 4.0 * sol.time  # a quarter of the cadence: 26 steps/min
+    found = _findings(model, sol)
+    assert found["step_length"]["value"] > STEP_LENGTH.value[1] and "walking's steps are 0.2-1.1 m" in found["step_length"]["text"]
+    assert found["cadence"]["value"] == pytest.approx(60.0 / sol.duration) and found["cadence"]["value"] < CADENCE.value[0]
