@@ -53,3 +53,15 @@ class TrackingNotConverged(RuntimeError):
 
     def worded(self, front_end: str = "python") -> str:
         return f"the tracking solve did not converge ({self.status}), so it is no start: {self._OTHER_START[front_end]}"
+
+
+def shown(value) -> str:
+    """A value read from a user's file, as a message may show it: a number as itself, anything
+    else by its kind alone. A message never quotes a file's text: a file named by mistake (a cost
+    file's ``data = "/etc/passwd"``) would otherwise be printed to whoever reads the error."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return f"{value!r}"
+    kinds = {str: "a string", list: "a list", dict: "a table"}
+    return next((word for kind, word in kinds.items() if isinstance(value, kind)), f"a {type(value).__name__}")

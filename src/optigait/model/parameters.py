@@ -19,7 +19,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, shown
 from .units import to_si
 
 SIDES = ("r", "l")
@@ -355,7 +355,7 @@ def _table(doc: dict, key: str, where: str) -> dict:
 
 def _number(raw: Any, path: str) -> float:
     if isinstance(raw, bool) or not isinstance(raw, (int, float)):
-        raise ParameterError(f"field '{path}': expected a number, got {raw!r}")
+        raise ParameterError(f"field '{path}': expected a number, got {shown(raw)}")
     if not math.isfinite(raw):
         raise ParameterError(f"field '{path}': must be finite, got {raw!r}")
     return float(raw)

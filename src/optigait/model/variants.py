@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..errors import shown
 from .interventions import DEVICE_DIMS, FLAGS, scale_body, set_device, set_flag, set_record
 from .parameters import (
     _CONTACT_DIMS,
@@ -151,30 +152,33 @@ def _dims(path: str) -> tuple[str, str]:
     raise ParameterError(f"{path}: unknown parameter (allowed: {_ALLOWED})")
 
 
-def parse_override(path: str, raw: Any) -> Override:
-    """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI."""
+def parse_override(path: str, raw: Any, quote: bool = True) -> Override:
+    """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI.
+    ``quote``: a bad value may be quoted in the message (one typed on the command line), not one
+    read from a file (errors.shown)."""
     path = path.strip()
     dim, _ = _dims(path)
     if dim in ("flag", "joint", "factor", "law"):
-        return _parse_word(path, dim, raw)
+        return _parse_word(path, dim, raw, quote)
     text = str(raw).strip() if not isinstance(raw, bool) else None
+    said, got = _quoted(text, quote)
     if text is None or text == "":
         raise ParameterError(f"{path}: give a value (a number with a unit, or x<factor>)")
     m = _VALUE.match(text)
     if not m:
-        raise ParameterError(f"{path}: cannot read {text!r} (write e.g. '0deg', '10 ms' or 'x0.5')")
+        raise ParameterError(f"{path}: cannot read{said or ' the value'} (write e.g. '0deg', '10 ms' or 'x0.5')")
     number, unit = float(m["number"]), m["unit"]
     if m["scale"]:
         if unit:
-            raise ParameterError(f"{path}: a factor takes no unit, got {text!r}")
+            raise ParameterError(f"{path}: a factor takes no unit{got}")
         if not number > 0:
-            raise ParameterError(f"{path}: a factor must be > 0, got {text!r}")
+            raise ParameterError(f"{path}: a factor must be > 0{got}")
         if dim == "count":
             raise ParameterError(f"{path}: a count cannot be scaled; give a whole number")
         return Override(path, text, scale=number)
     if dim == "count":
         if unit or not number.is_integer() or number < 1:
-            raise ParameterError(f"{path}: must be a whole number >= 1, got {text!r}")
+            raise ParameterError(f"{path}: must be a whole number >= 1{got}")
         return Override(path, text, value=number)
     if unit is None:
         if dim != "dimensionless":
@@ -186,31 +190,37 @@ def parse_override(path: str, raw: Any) -> Override:
         raise ParameterError(f"{path}: {exc}") from None
 
 
-def _parse_word(path: str, dim: str, raw: Any) -> Override:
+def _parse_word(path: str, dim: str, raw: Any, quote: bool) -> Override:
     """A yes/no flag (true/false), a joint name (ankle_r), or a plain factor (1.2 or x1.2)."""
     text = str(raw).strip().lower() if isinstance(raw, bool) else str(raw).strip()
+    said, got = _quoted(text, quote)
     if dim == "flag":
         if text.lower() not in _TRUE + _FALSE:
-            raise ParameterError(f"{path}: write true or false, got {text!r}")
+            raise ParameterError(f"{path}: write true or false{got}")
         return Override(path, text, value=text.lower() in _TRUE)
     if dim == "law":
         if text not in TENSION_LAWS:
-            raise ParameterError(f"{path}: unknown law {text!r} (allowed: {', '.join(TENSION_LAWS)})")
+            raise ParameterError(f"{path}: unknown law{said} (allowed: {', '.join(TENSION_LAWS)})")
         return Override(path, text, value=text)
     if dim == "joint":
         if text not in SIDED_JOINTS:
-            raise ParameterError(f"{path}: unknown joint {text!r} (allowed: {', '.join(SIDED_JOINTS)})")
+            raise ParameterError(f"{path}: unknown joint{said} (allowed: {', '.join(SIDED_JOINTS)})")
         return Override(path, text, value=text)
     m = _VALUE.match(text) if not isinstance(raw, bool) else None
     if not m or m["unit"]:
-        raise ParameterError(f"{path}: give a factor, e.g. 1.2 (no unit), got {text!r}")
+        raise ParameterError(f"{path}: give a factor, e.g. 1.2 (no unit){got}")
     number = float(m["number"])
     if not number > 0:
-        raise ParameterError(f"{path}: must be > 0, got {text!r}")
+        raise ParameterError(f"{path}: must be > 0{got}")
     low, high = HEIGHT_SCALE
     if path == "body.height_scale" and not low <= number <= high:
-        raise ParameterError(f"{path}: must be in [{low}, {high}] (the gait bounds of the hip height), got {text!r}")
+        raise ParameterError(f"{path}: must be in [{low}, {high}] (the gait bounds of the hip height){got}")
     return Override(path, text, value=number)
+
+
+def _quoted(text: str | None, quote: bool) -> tuple[str, str]:
+    """How a message shows a bad value: " 'abc'" and ", got 'abc'" where it may be quoted, else nothing."""
+    return (f" {text!r}", f", got {text!r}") if quote else ("", "")
 
 
 def parse_assignment(text: str) -> Override:
@@ -295,13 +305,13 @@ def variant_from_dict(doc: Any, where: str) -> Variant:
             raise ParameterError(f"{where}.{key}: unknown key (allowed: {', '.join(_VARIANT_KEYS)})")
     name = doc.get("name")
     if not isinstance(name, str) or not _NAME.match(name):
-        raise ParameterError(f"{where}.name: must be a name of letters, digits, '-', '_' or '.', got {name!r}")
+        raise ParameterError(f"{where}.name: must be a name of letters, digits, '-', '_' or '.', got {shown(name)}")
     entries = doc.get("set", {})
     if not isinstance(entries, dict):
         raise ParameterError(f"{where}.set: must be a table of \"parameter.path\" = value")
     entries = {**_device_entries(doc.get("devices", {}), where), **entries}
     try:
-        overrides = tuple(parse_override(k, v) for k, v in entries.items())
+        overrides = tuple(parse_override(k, v, quote=False) for k, v in entries.items())
     except ParameterError as exc:
         raise ParameterError(f"{where}: {exc}") from None
     description = doc.get("description", "")

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from ..errors import shown
 from ..model import Model
 from .costs import MAX_WEIGHT_RATIO, WEIGHT_RANGE, Cost, CostError, CostTerm, Effort, Metabolic, Tracking
 from .gait_data import TRACKED
@@ -95,7 +96,7 @@ TERM_TYPES: dict[str, TermType] = {
 
 
 def _value(key: str, spec: Key, value, where: str, base: Path | None):
-    bad = lambda want: CostError(f"{where}{key}: must be {want}, got {value!r}")  # noqa: E731
+    bad = lambda want: CostError(f"{where}{key}: must be {want}, got {shown(value)}")  # noqa: E731
     if spec.kind == "number":
         try:
             number = float(value) if not isinstance(value, bool) and isinstance(value, (int, float)) else math.nan
@@ -137,7 +138,7 @@ def term_from_table(table: dict, model: Model, where: str = "", base: Path | Non
     if kind is None:
         raise CostError(f"{where}type: missing (one of {', '.join(TERM_TYPES)})")
     if not isinstance(kind, str) or kind not in TERM_TYPES:
-        raise CostError(f"{where}type: unknown term {kind!r} (one of {', '.join(TERM_TYPES)})")
+        raise CostError(f"{where}type: unknown term type (one of {', '.join(TERM_TYPES)})")
     spec = TERM_TYPES[kind]
     keys = {**COMMON, **spec.keys}
     for k in table:
@@ -153,7 +154,7 @@ def term_from_table(table: dict, model: Model, where: str = "", base: Path | Non
             continue
         values[k] = _value(k, s, table[k], where, base)
     if values["weight"] <= 0:
-        raise CostError(f"{where}weight: must be > 0 (a term of weight 0 changes nothing), got {table['weight']!r}")
+        raise CostError(f"{where}weight: must be > 0 (a term of weight 0 changes nothing), got {shown(table['weight'])}")
     kwargs = {"weight": values.pop("weight"), "name": values.pop("name", None) or kind}
     if kind == "tracking":
         kwargs["data"] = _tracking_data(values, model, where)
@@ -184,9 +185,9 @@ def _tracking_data(values: dict, model: Model, where: str):
         data = winter_data()
     signals = values.get("signals")
     if signals is not None:
-        for s in signals:
+        for i, s in enumerate(signals):
             if s not in data.signals:
-                raise CostError(f"{where}signals: {s!r} is not in the data (they have {', '.join(data.signals)}; trackable: {', '.join(TRACKED)})")
+                raise CostError(f"{where}signals[{i}]: not a signal of the data (they have {', '.join(data.signals)}; trackable: {', '.join(TRACKED)})")
         data = dataclasses.replace(data, mean={s: data.mean[s] for s in signals}, sd={s: data.sd[s] for s in signals})
     return data
 
@@ -204,14 +205,14 @@ def cost_from_table(table: dict, model: Model, where: str = "", base: Path | Non
     if not isinstance(name, str) or not name.strip():
         raise CostError(f"{where}name: missing (a cost needs a name, e.g. name = \"effort and smoothness\")")
     if any(c in name for c in '/\\:') or name.startswith("."):
-        raise CostError(f"{where}name: {name!r} names the cost's result folders: no / \\ : and no leading dot")
+        raise CostError(f"{where}name: names the cost's result folders: no / \\ : and no leading dot")
     terms = table.get("terms")
     if not isinstance(terms, list) or not terms:
         raise CostError(f"{where}terms: missing (at least one [[terms]] table with type and weight)")
     made = tuple(term_from_table(t, model, f"{where}terms[{i}].", base) for i, t in enumerate(terms))
     text = table.get("source", "")
     if not isinstance(text, str):
-        raise CostError(f"{where}source: must be a string, got {text!r}")
+        raise CostError(f"{where}source: must be a string, got {shown(text)}")
     try:
         return Cost(name, made, ": ".join(t for t in (source, text) if t))
     except CostError as exc:

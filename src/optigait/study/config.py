@@ -56,7 +56,7 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, shown
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, one_sided_entries, variant_from_dict
 from ..problem.gait import choose_cycle
@@ -109,28 +109,28 @@ class StudyConfig:
         known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom} | {w["name"] for w in self.weighted}
         self._check_weighted()
         names = [c.name for c in self.custom]
-        for c in self.custom:
+        for k, c in enumerate(self.custom):
             if c.name in COST_FAMILY or c.name in ("tracking", METABOLIC):
-                raise StudyConfigError(f"custom.name: {c.name!r} is taken (J1..J8, '{METABOLIC}' and 'tracking' are reserved)")
-            if names.count(c.name) > 1:
-                raise StudyConfigError(f"custom.name: {c.name!r} is given {names.count(c.name)} times (each custom cost needs its own name)")
+                raise StudyConfigError(f"custom[{k}].name: taken (J1..J8, '{METABOLIC}' and 'tracking' are reserved)")
+            if c.name in names[:k]:
+                raise StudyConfigError(f"custom[{k}].name: given twice, as custom[{names.index(c.name)}].name too (each custom cost needs its own name)")
             try:
                 c.cost()
             except CostError as exc:
                 raise StudyConfigError(f"custom.{exc}") from None
         if not self.costs:
             raise StudyConfigError(f"costs: at least one cost is needed (allowed: {', '.join(sorted(known))})")
-        for name in self.costs:
+        for i, name in enumerate(self.costs):
             if name not in known:
                 raise StudyConfigError(
-                    f"costs: the family does not define {name!r} (allowed: {', '.join(sorted(known))}; add others under [[custom]])"
+                    f"costs[{i}]: not a cost the family defines (allowed: {', '.join(sorted(known))}; add others under [[custom]])"
                 )
         if not self.speeds:
             self._check_protocol()
         for key in ("starts", "seed"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise StudyConfigError(f"{key}: must be a whole number >= 0, got {value!r}")
+                raise StudyConfigError(f"{key}: must be a whole number >= 0, got {shown(value)}")
         if self.starts > MAX_STARTS:
             raise StudyConfigError(f"starts: at most {MAX_STARTS} (each a solve of up to {START_LIMITS['max_iter']} iterations), got {self.starts!r}")
         if self.starts and self.speeds:
@@ -144,7 +144,7 @@ class StudyConfig:
         names = [v.name for v in self.variants]
         for i, name in enumerate(names):
             if name == BASELINE or name in names[:i]:
-                raise StudyConfigError(f"variants[{i}].name: {name!r} is taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
+                raise StudyConfigError(f"variants[{i}].name: taken (each variant needs its own name; '{BASELINE}' is the packaged model)")
             v = self.variants[i]
             try:
                 choose_cycle(v.apply(self._parameters()), self.solve.cycle, one_sided_entries(v))
@@ -167,7 +167,7 @@ class StudyConfig:
         for i, table in zip(entries, self.weighted):
             name = table["name"]
             if name in taken or name in seen:
-                raise StudyConfigError(f"costs[{i}].name: {name!r} is taken (each cost needs its own name; J1..J8, '{METABOLIC}', 'tracking' and custom names are reserved)")
+                raise StudyConfigError(f"costs[{i}].name: taken (each cost needs its own name; J1..J8, '{METABOLIC}', 'tracking' and custom names are reserved)")
             seen.add(name)
         for variant in self.variant_names if self.weighted else ():
             model = self.model(variant)
@@ -180,10 +180,10 @@ class StudyConfig:
 
     def _check_protocol(self) -> None:
         if self.first not in self.costs:
-            raise StudyConfigError(f"first: {self.first!r} must be one of costs ({', '.join(self.costs)})")
-        for g in self.guesses:
+            raise StudyConfigError(f"first: must be one of costs ({', '.join(self.costs)})")
+        for i, g in enumerate(self.guesses):
             if g != "tracking" and g != self.first:
-                raise StudyConfigError(f"guesses: {g!r} is not allowed (allowed: 'tracking', {self.first!r})")
+                raise StudyConfigError(f"guesses[{i}]: not allowed (allowed: 'tracking' and first, the cost solved first)")
         if not self.guesses:
             raise StudyConfigError("guesses: at least one guess is needed")
 
@@ -307,7 +307,7 @@ def read_weighted(file, base: Path | None = None, where: str = "") -> dict:
         raise StudyConfigError(f"{where}{given}: not a readable TOML file ({exc})") from None
     name = table.get("name")
     if not isinstance(name, str) or not name.strip():
-        raise StudyConfigError(f"{where}{given}: name: " + ("missing" if name is None else f"must be a string, got {name!r}"))
+        raise StudyConfigError(f"{where}{given}: name: " + ("missing" if name is None else f"must be a string, got {shown(name)}"))
     return {**table, "file": str(given), "base": str(path.parent.resolve())}
 
 
@@ -341,12 +341,12 @@ def _costs(entries, base: Path | None) -> tuple[tuple, tuple[dict, ...]]:
         elif base is not None and "base" not in entry:
             entry = {**entry, "base": str(base)}
         if not isinstance(entry.get("name"), str) or not entry["name"].strip():  # a file's was checked as it was read
-            raise StudyConfigError(f"costs[{i}].name: missing" if "name" not in entry else f"costs[{i}].name: must be a string, got {entry['name']!r}")
+            raise StudyConfigError(f"costs[{i}].name: missing" if "name" not in entry else f"costs[{i}].name: must be a string, got {shown(entry['name'])}")
         names.append(entry["name"])
         weighted.append(entry)
     for i, name in enumerate(names):
         if name in names[:i]:
-            raise StudyConfigError(f"costs[{i}]: {name!r} is given twice (each cost once)")
+            raise StudyConfigError(f"costs[{i}]: given twice, as costs[{names.index(name)}] too (each cost once)")
     return tuple(names), tuple(weighted)
 
 

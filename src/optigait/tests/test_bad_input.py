@@ -127,7 +127,7 @@ def test_tracking_cache_under_a_regular_file_is_refused_before_any_work(tmp_path
     [
         ('costs = []\n', "costs: at least one cost is needed"),
         ('costs = ["J2", "mine"]\n[[custom]]\nname = "mine"\np = 3.0\n[[custom]]\nname = "mine"\np = 5.0\n',
-         "custom.name: 'mine' is given 2 times"),
+         "custom[1].name: given twice, as custom[0].name too"),
     ],
 )
 def test_bad_study_files(tmp_path, capsys, no_work, text, words):

@@ -60,7 +60,7 @@ def test_a_cost_file_of_two_terms_is_solved_and_records_both(tmp_path, capsys, g
 @pytest.mark.parametrize(
     "text, words",
     [
-        ('name = "x"\n[[terms]]\ntype = "smoothness"\nweight = 1.0\n', "terms[0].type: unknown term 'smoothness'"),
+        ('name = "x"\n[[terms]]\ntype = "smoothness"\nweight = 1.0\n', "terms[0].type: unknown term type (one of effort"),
         ('name = "x"\n[[terms]]\ntype = "effort"\np = 2\n', "terms[0].weight: missing"),
         ('name = "x"\n[[terms]]\ntype = "effort"\nweight = -1.0\np = 2\n', "terms[0].weight: must be > 0"),
         ('name = "x"\n[[terms]]\ntype = "device_work"\nweight = 1.0\n', "terms[0].type: device_work needs a device on the model"),
@@ -115,7 +115,7 @@ def test_study_files_take_weighted_costs_as_tables_and_files(tmp_path):
     "costs, words",
     [
         ('["J2", {name = "w", terms = [{type = "effort", weight = 0.0, p = 2}]}]', "costs[1].terms[0].weight: must be > 0"),
-        ('["J2", {name = "J4", terms = [{type = "effort", weight = 1.0, p = 2}]}]', "costs[1].name: 'J4' is taken"),
+        ('["J2", {name = "J4", terms = [{type = "effort", weight = 1.0, p = 2}]}]', "costs[1].name: taken (each cost needs its own name"),
         ('["J2", {file = "missing.toml"}]', "costs[1].file: missing.toml: not a readable TOML file"),
         ('["J2", {name = "w", weight = 1.0}]', "costs[1].weight: unknown key"),
     ],

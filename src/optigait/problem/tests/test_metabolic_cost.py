@@ -61,5 +61,5 @@ def test_names():
         named_cost("energy")
     config = config_from_dict({"costs": ["J2", "metabolic"]})
     assert [type(t) for t in config.cost("metabolic").terms] == [Metabolic]
-    with pytest.raises(StudyConfigError, match="'metabolic' is taken"):
+    with pytest.raises(StudyConfigError, match=r"custom\[0\]\.name: taken \(J1..J8, 'metabolic'"):
         config_from_dict({"custom": [{"name": "metabolic", "p": 2.0}]})

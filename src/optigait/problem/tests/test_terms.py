@@ -166,10 +166,10 @@ def test_one_effort_term_from_a_cost_file_is_the_same_nlp_as_its_name():
     [
         ({"name": "x", "terms": [{"type": "effort", "weight": -1.0, "p": 2}]}, "terms[0].weight: must be > 0"),
         ({"name": "x", "terms": [{"type": "effort", "p": 2}]}, "terms[0].weight: missing"),
-        ({"name": "x", "terms": [{"type": "smoothness", "weight": 1.0}]}, "terms[0].type: unknown term 'smoothness'"),
+        ({"name": "x", "terms": [{"type": "smoothness", "weight": 1.0}]}, "terms[0].type: unknown term type (one of effort"),
         ({"name": "x", "terms": [{"type": "accelerations", "weight": 1.0, "coordinates": ["knee"]}]}, "terms[0].coordinates: unknown 'knee'"),
         ({"name": "x", "terms": [{"type": "effort", "weight": 1.0, "p": 2}, {"type": "effort", "weight": 1.0, "p": 3}]}, "terms[1].name: 'effort' is given 2 times"),
-        ({"name": "x", "terms": [{"type": "tracking", "weight": 1.0, "signals": ["grf_z_r"]}]}, "terms[0].signals: 'grf_z_r' is not in the data"),
+        ({"name": "x", "terms": [{"type": "tracking", "weight": 1.0, "signals": ["grf_z_r"]}]}, "terms[0].signals[0]: not a signal of the data"),
         ({"terms": [{"type": "grf_rate", "weight": 1.0}]}, "name: missing"),
         ({"name": "x", "terms": [{"type": "grf_rate", "weight": 1.0, "p": 2}]}, "terms[0].p: unknown key of grf_rate terms"),
     ],
