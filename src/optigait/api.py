@@ -326,8 +326,8 @@ def predict(
         model, costs, s, pipeline.guess_from_solution(start, s, model), progress=progress, label=f"{costs.name} ",
         guess_description=description, max_vertical_grf_bw=max_grf,
     )
-    guess_data = start.meta.get("tracked_data") or start.meta.get("guess_data")
-    if guess_data and "mean" in guess_data:  # a user's data behind the guess: the figures show them
+    guess_data = pipeline.guess_data(start)
+    if guess_data is not None:  # a user's data behind the guess: the figures show them
         sol.meta["guess_data"] = guess_data
     return Solution.of(pipeline.describe(model, sol, chosen), model, base)
 

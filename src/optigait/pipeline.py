@@ -23,7 +23,7 @@ from .locks import FolderBusy
 from .model import Model
 from .problem.costs import Cost, CostTerm, tracking_cost
 from .problem.gait import GaitProblem, choose_cycle, half_cycles
-from .problem.gait_data import GaitData
+from .problem.gait_data import BAND_SAMPLES, GaitData
 from .problem.guess import at_speed, data_guess, resample
 from .problem.winter import winter_data
 from .results import Solution, SolutionError, load_solution
@@ -270,6 +270,17 @@ def tracked_data(sol: Solution) -> GaitData | None:
         return None
     record = sol.meta.get("tracked_data")
     return GaitData.from_record(record) if record and "mean" in record else winter_data()
+
+
+def guess_data(start: Solution) -> dict | None:
+    """The user's data behind a prediction's guess ``start`` (the data it tracked, or those
+    behind its own guess), as the prediction keeps them for its figures: at the figures'
+    resolution (BAND_SAMPLES), not a copy of every sample read; None for Winter's."""
+    record = start.meta.get("tracked_data") or start.meta.get("guess_data")
+    if not record or "mean" not in record:
+        return None
+    data = GaitData.from_record(record)
+    return data.record() if data.percent.size <= BAND_SAMPLES else data.resampled(BAND_SAMPLES, "the figures' band").record()
 
 
 # ---------------------------------------------------------------------- tracking

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from ..analysis.metrics import gait_metrics
 from ..analysis.tracking import fit_words
 from ..model import Model
-from ..problem.gait_data import GaitData
+from ..problem.gait_data import BAND_SAMPLES, GaitData
 from ..problem.winter import winter_data
 from ..results import Solution
 from .stick import draw_pose
@@ -39,7 +39,7 @@ def _band(ax, reference: tuple[GaitData, str], name: str, scale: float) -> None:
     data, label = reference
     if name not in data.mean:  # e.g. the user's data have no GRF
         return
-    pct = np.linspace(0, 100, 101)
+    pct = np.linspace(0, 100, BAND_SAMPLES + 1)
     mean = scale * data.at(name, pct)
     sd = abs(scale) * data.at(name, pct, sd=True)
     ax.fill_between(pct, mean - sd, mean + sd, color="0.85", label=label)

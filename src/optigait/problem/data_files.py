@@ -27,7 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from ..settings import FIELD
-from .gait_data import ANGLES, GRFS, OPTIONAL, REQUIRED, TRUNK, GaitData, GaitDataError
+from ..errors import shown
+from .data_units import check_angle_units, check_grf_units
+from .gait_data import ANGLES, CYCLE_SAMPLES_KEPT, GRFS, OPTIONAL, REQUIRED, TRUNK, GaitData, GaitDataError
 
 DEFAULT_SD = {"angle": np.radians(5.0), "grf": 0.05}  # rad, body weights: Winter's typical SDs
 OWN_GRF_COLUMNS = {"ground_force_vx": "grf_x_r", "ground_force_vy": "grf_y_r", "1_ground_force_vx": "grf_x_l", "1_ground_force_vy": "grf_y_l"}
@@ -35,15 +37,25 @@ ANGLE_UNITS = ("deg", "rad")
 MIN_SAMPLES = 10  # per gait cycle: fewer cannot describe a gait
 HEEL_STRIKE_BW = 0.02  # right heel strike: the vertical GRF rises through 2 % BW (as the gait metrics' stance)
 DATA_KEYS = ("angles", "cycle_duration", "speed", "cycle_start")
+MOT_SUFFIXES = (".mot", ".sto")  # OpenSim's files, whose header says the angles' unit
+# A data file larger than this is refused before it is read (reading takes about 10 times its
+# size in memory): a gait cycle at 1000 Hz with 20 columns is 0.2 MB, a 5-minute recording 50 MB
+MAX_DATA_BYTES = 64 * 2**20
 
 
 def _read_table(path: Path, csv_degrees: bool) -> tuple[list[str], np.ndarray, bool]:
-    """Column labels, rows, and whether angles are in degrees."""
+    """Column labels, rows, and whether angles are in degrees. No message quotes the file's
+    text: a file given by mistake (``/etc/passwd``) must not be shown to whoever reads the error."""
     if not path.is_file():
         raise GaitDataError(f"{path}: not found")
-    lines = path.read_text().splitlines()
+    if path.stat().st_size > MAX_DATA_BYTES:
+        raise GaitDataError(f"{path}: larger than {MAX_DATA_BYTES // 2**20} MB: give the gait cycle or a few (cut the recording)")
+    try:
+        lines = path.read_text(encoding="utf-8-sig").splitlines()  # -sig: a spreadsheet's byte-order mark is no part of 'time'
+    except UnicodeDecodeError:
+        raise GaitDataError(f"{path}: not a text file (UTF-8)") from None
     degrees = csv_degrees
-    if path.suffix.lower() in (".mot", ".sto"):
+    if path.suffix.lower() in MOT_SUFFIXES:
         try:
             end = next(i for i, l in enumerate(lines) if l.strip().lower() == "endheader")
         except StopIteration:
@@ -59,13 +71,25 @@ def _read_table(path: Path, csv_degrees: bool) -> tuple[list[str], np.ndarray, b
     if len(rows) < 2:
         raise GaitDataError(f"{path}: no data rows")
     labels = [c.strip() for c in rows[0]]
+    if any(len(r) != len(labels) for r in rows[1:]):
+        k = next(i for i, r in enumerate(rows[1:]) if len(r) != len(labels))
+        raise GaitDataError(f"{path}: data row {k + 1} has {len(rows[k + 1])} values for {len(labels)} columns")
     try:
         data = np.array([[float(v) for v in r] for r in rows[1:]])
-    except ValueError as exc:
-        raise GaitDataError(f"{path}: a value is not a number ({exc})") from None
-    if data.ndim != 2 or data.shape[1] != len(labels) or not np.all(np.isfinite(data)):
-        raise GaitDataError(f"{path}: rows of unequal length or non-finite values")
+    except ValueError:
+        k = next(i for i, r in enumerate(rows[1:]) if not all(map(_is_number, r)))
+        raise GaitDataError(f"{path}: data row {k + 1}: a value is not a number") from None
+    if not np.all(np.isfinite(data)):
+        raise GaitDataError(f"{path}: data row {int(np.argmax(~np.all(np.isfinite(data), axis=1))) + 1}: a value is not finite")
     return labels, data, degrees
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _our_name(label: str, mapping: dict[str, str]) -> tuple[str, float]:
@@ -84,10 +108,12 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
         return {}, {}
     path = Path(map_file)
     try:
-        doc = tomllib.loads(path.read_text())
+        doc = tomllib.loads(path.read_text(encoding="utf-8-sig"))
     except FileNotFoundError:
         raise GaitDataError(f"{path}: not found") from None
-    except tomllib.TOMLDecodeError as exc:
+    except (OSError, UnicodeDecodeError):
+        raise GaitDataError(f"{path}: not a readable text file (UTF-8)") from None
+    except tomllib.TOMLDecodeError as exc:  # its words name a key or one character, no line of the file
         raise GaitDataError(f"{path}: not valid TOML ({exc})") from None
     mapping, opts = doc.get("map", {}), doc.get("data", {})
     if not all(isinstance(v, str) for v in mapping.values()):
@@ -96,15 +122,17 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
     if unknown:
         raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: {', '.join(DATA_KEYS)})")
     if opts.get("angles", "rad") not in ANGLE_UNITS:
-        raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}, got {opts['angles']!r}")
+        raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}")
     return mapping, opts
 
 
 def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, opts: dict) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str]]:
     """The shared time column, our signals (rad, body weights, m) from every file, and the
     column(s) each signal came from (a leading "-": negated)."""
+    _check_each_file_once(files)
     columns: dict[str, np.ndarray] = {}
     origin: dict[str, str] = {}
+    parts: dict[str, list[str]] = {}  # signal -> the labels of the columns it came from
     time = None
     for f in files:
         labels, data, degrees = _read_table(Path(f), opts.get("angles") == "deg")
@@ -117,21 +145,52 @@ def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, op
         if time is not None and (len(t) != len(time) or not np.allclose(t, time, rtol=0, atol=1e-9)):
             raise GaitDataError(f"{f}: its time column differs from that of {files[0]}")
         time = t
-        for i, label in enumerate(labels):
-            name, sign = _our_name(label, mapping)
+        ours = _our_columns(f, labels, data, mapping)
+        angles = {label: (name, values) for label, (name, _, values) in ours.items() if name in ANGLES}
+        check_angle_units(str(f), angles, degrees, Path(f).suffix.lower() in MOT_SUFFIXES)
+        for label, (name, sign, values) in ours.items():
+            if name in ("grf_y_r", "grf_y_l"):
+                check_grf_units(str(f), label, values, body_weight)
             stem = name[:-3] if name.endswith("_sd") else name
-            if stem in REQUIRED + OPTIONAL + ("trunk_x",):
-                scale = np.pi / 180.0 if degrees and stem in ANGLES else 1.0
-                scale /= body_weight if stem in GRFS else 1.0
-                values = data[:, i] * scale * (1.0 if name.endswith("_sd") else sign)
-                written = ("-" if sign < 0 else "") + label
-                if name == TRUNK and name in columns:  # its parts: pelvis tilt + lumbar extension
-                    columns[name] = columns[name] + values
-                    origin[name] += f" + {written}"
-                else:
-                    columns[name] = values
-                    origin[name] = written
+            scale = np.pi / 180.0 if degrees and stem in ANGLES else 1.0
+            scale /= body_weight if stem in GRFS else 1.0
+            values = values * scale * (1.0 if name.endswith("_sd") else sign)
+            written = ("-" if sign < 0 else "") + label
+            parts.setdefault(name, []).append(label)
+            if len(parts[name]) > 1 and not (name == TRUNK and all(p in mapping for p in parts[name])):
+                raise GaitDataError(f"{f}: column {label} gives {name}, which column {parts[name][0]} gives already "
+                                    f"(each signal from one column; {TRUNK} alone may be the sum of columns the [map] maps to it)")
+            if name in columns:  # the trunk's parts: pelvis tilt + lumbar extension
+                columns[name] = columns[name] + values
+                origin[name] += f" + {written}"
+            else:
+                columns[name] = values
+                origin[name] = written
     return time, columns, origin
+
+
+def _check_each_file_once(files: list[str | Path]) -> None:
+    """The same file twice would count its columns twice (the trunk as trunk_angle + trunk_angle)."""
+    seen: dict[Path, str | Path] = {}
+    for f in files:
+        key = Path(f).resolve()
+        if key in seen:
+            raise GaitDataError(f"{f}: given twice (as {seen[key]} before): each file once")
+        seen[key] = f
+
+
+def _our_columns(f, labels: list[str], data: np.ndarray, mapping: dict) -> dict[str, tuple[str, float, np.ndarray]]:
+    """Column label -> (our signal, the sign to apply, its values as the file holds them) for the
+    columns we read; a label twice in one file is refused (which of them would be the signal?)."""
+    ours = {}
+    for i, label in enumerate(labels):
+        name, sign = _our_name(label, mapping)
+        stem = name[:-3] if name.endswith("_sd") else name
+        if stem in REQUIRED + OPTIONAL + ("trunk_x",):
+            if label in ours:
+                raise GaitDataError(f"{f}: column {label} appears twice: each column once")
+            ours[label] = (name, sign, data[:, i])
+    return ours
 
 
 def _cycle_start(time: np.ndarray, columns: dict, given: float | None) -> float:
@@ -166,7 +225,7 @@ def read_gait_data(
     span = float(time[-1] - time[0])
     duration = cycle_duration if cycle_duration is not None else opts.get("cycle_duration", span)
     if not (isinstance(duration, (int, float)) and duration > 0):
-        raise GaitDataError(f"cycle duration: must be a number > 0 s, got {duration!r}")
+        raise GaitDataError(f"cycle duration: must be a number > 0 s, got {shown(duration)}")
     start = _cycle_start(time, columns, cycle_start if cycle_start is not None else opts.get("cycle_start"))
     if not (time[0] - 1e-9 <= start <= time[-1]):
         raise GaitDataError(f"cycle start: {start:g} s is outside the data ({time[0]:g} to {time[-1]:g} s)")
@@ -199,5 +258,5 @@ def read_gait_data(
             if np.any(sd[s] <= 0):
                 raise GaitDataError(f"{where}: column {s}_sd: SDs must be > 0")
     start_words = f" from {start:g} s" if start != time[0] else ""
-    return GaitData(percent, mean, sd, float(duration), float(speed), source=where + start_words,
-                    columns={s: origin[s] for s in mean})
+    data = GaitData(percent, mean, sd, float(duration), float(speed), source=where + start_words, columns={s: origin[s] for s in mean})
+    return data.resampled(CYCLE_SAMPLES_KEPT, "kept evenly") if percent.size > CYCLE_SAMPLES_KEPT else data

@@ -27,6 +27,15 @@ ANGLES = REQUIRED + (TRUNK,)  # the signals in rad (the others in body weights)
 TRACKED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS + GRF_SIGNALS) + (TRUNK,)
 
 
+# A cycle read with more samples than this is resampled to this many, evenly (0.1 % of the
+# cycle apart): ten times finer than the finest mesh tracks (2 x 50 nodes per cycle, the paper's),
+# while a 1e6-row recording made a 434 MB solution.json
+CYCLE_SAMPLES_KEPT = 1000
+# A prediction keeps the data behind its guess for its figures only, at the figures' resolution
+# (plots.gait draws the band at 1 % steps; Winter's own data are at 2 %)
+BAND_SAMPLES = 100
+
+
 class GaitDataError(InputError):
     """Unusable gait data; the message names the file, column or field."""
 
@@ -56,6 +65,15 @@ class GaitData:
             np.asarray(record["percent"], dtype=float), {k: np.asarray(v, dtype=float) for k, v in record["mean"].items()},
             {k: np.asarray(v, dtype=float) for k, v in record["sd"].items()}, float(record["cycle_duration_s"]),
             float(record["speed_m_s"]), record.get("source", ""), dict(record.get("columns", {})),
+        )
+
+    def resampled(self, samples: int, why: str) -> "GaitData":
+        """The same cycle at ``samples`` evenly spaced percents (periodic linear interpolation);
+        its source says so, and ``why``."""
+        percent = 100.0 * np.arange(samples) / samples
+        return GaitData(
+            percent, {k: self.at(k, percent) for k in self.mean}, {k: self.at(k, percent, sd=True) for k in self.sd},
+            self.cycle_duration, self.speed, f"{self.source}, {self.percent.size} samples resampled to {samples} ({why})", dict(self.columns),
         )
 
     @property
