@@ -19,6 +19,7 @@ import numpy as np
 
 from ..model import Model
 from ..problem.bounds import residual_scale
+from ..problem.data_units import FOOT_GRF_MAX_BW
 from ..results import Solution
 from .checks import Limit, at as _at, result as _result
 from .walking import WALKING_LIMITS, walking_checks
@@ -40,7 +41,7 @@ PULL = Limit(
     "far above the smoothing's 1e-6 N)",
 )
 FOOT_GRF = Limit(
-    "foot_vertical_grf", 3.0, "BW",
+    "foot_vertical_grf", FOOT_GRF_MAX_BW, "BW",
     "each foot's vertical GRF at most 3 BW: walking at 1.1 m/s peaks at 1.0-1.2 BW (Winter 2009, the tracked "
     "data), walking up to 2.2 m/s stays below 1.5 BW and slow running reaches 2-2.5 BW (Keller et al. 1996, "
     "Clin Biomech 11:253-259); more than 3 BW on one foot is a landing from a jump, not a step",

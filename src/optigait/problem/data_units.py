@@ -18,12 +18,14 @@ from .gait_data import GaitDataError
 # magnitude stays below pi degrees are radians.
 RADIANS_AT_MOST = np.pi
 
-# A foot's vertical GRF peaks at 1.0-1.2 body weights in walking (Winter 2009; the verdict's
-# foot_vertical_grf source): a cycle whose peak stays below half the body weight is not a
-# walking foot's in newtons, and a peak of at most 3 (the verdict's foot limit, in BW) in the
-# file's own numbers is a GRF written in body weights.
+# The most one foot's vertical GRF can be in a step [BW]: walking up to 2.2 m/s stays below
+# 1.5 BW and slow running reaches 2-2.5 BW (Keller et al. 1996, Clin Biomech 11:253-259); more is
+# a landing from a jump. The verdict's foot_vertical_grf limit, and here: a peak of at most this
+# in the file's own numbers is a GRF written in body weights.
+FOOT_GRF_MAX_BW = 3.0
+# A foot's vertical GRF peaks at 1.0-1.2 body weights in walking (Winter 2009): a cycle whose
+# peak stays below half the body weight is not a walking foot's in newtons.
 GRF_PEAK_LEAST_BW = 0.5
-GRF_IN_BW_AT_MOST = 3.0
 
 
 def check_angle_units(where: str, columns: dict[str, tuple[str, np.ndarray]], degrees: bool, mot: bool) -> None:
@@ -49,7 +51,7 @@ def check_grf_units(where: str, label: str, values: np.ndarray, body_weight: flo
     peak = float(np.max(values))
     if peak / body_weight >= GRF_PEAK_LEAST_BW:
         return
-    if 0.0 < peak <= GRF_IN_BW_AT_MOST:
+    if 0.0 < peak <= FOOT_GRF_MAX_BW:
         raise GaitDataError(f"{where}: {label}: the vertical GRF peaks at {peak:.2f}, where the model's body weight is "
                             f"{body_weight:.0f} N: it looks like body weights; give newtons")
     raise GaitDataError(f"{where}: {label}: the vertical GRF peaks at {peak / body_weight:.2f} body weights ({peak:.3g} N), "

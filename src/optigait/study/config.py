@@ -117,7 +117,7 @@ class StudyConfig:
             try:
                 c.cost()
             except CostError as exc:
-                raise StudyConfigError(f"custom.{exc}") from None
+                raise StudyConfigError(f"custom[{k}].{exc}") from None
         if not self.costs:
             raise StudyConfigError(f"costs: at least one cost is needed (allowed: {', '.join(sorted(known))})")
         for i, name in enumerate(self.costs):

@@ -202,7 +202,7 @@ def test_defaults_are_the_papers_protocol():
     priority = priorities(tasks)
     assert priority["baseline/tracking"] == 15 and priority["baseline/J2-from-tracking"] == 7
     assert {p for k, p in priority.items() if k not in ("baseline/tracking", "baseline/J2-from-tracking")} == {0}
-    with pytest.raises(StudyConfigError, match="custom.name"):
+    with pytest.raises(StudyConfigError, match=r"custom\[0\]\.name: taken"):
         config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
 
 
