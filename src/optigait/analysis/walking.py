@@ -1,6 +1,6 @@
-"""Is the answer a walk? The checks of the plausibility verdict on the gait itself: the cycle's
-duration left inside its bounds, walking's phases (no flight, some double support), and steps
-and cadence inside the ranges adults walk at, slow to fast. Each works from the saved states
+"""Is the answer a walk? The checks of the plausibility verdict on the gait itself: walking's
+phases (no flight, some double support), steps and cadence inside the ranges adults walk at,
+slow to fast, and the cycle's duration left inside its bounds. Each works from the saved states
 alone, so that ``optigait check`` judges folders of earlier versions too.
 
 A prediction at 0.01 m/s converges to a "gait" with both feet on the ground all the time and
@@ -53,7 +53,8 @@ CADENCE = Limit(
     "stride length rising together with speed (Grieve & Gear 1966, Ergonomics 9:379-399; Oberg et al. 1993), "
     "generous beyond both ends",
 )
-WALKING_LIMITS = (DURATION, FLIGHT, DOUBLE_SUPPORT, STEP_LENGTH, CADENCE)
+# in this order: what tells a walk first (the last line of a solve names the first finding)
+WALKING_LIMITS = (FLIGHT, DOUBLE_SUPPORT, STEP_LENGTH, CADENCE, DURATION)
 
 
 def walking_checks(model: Model, sol: Solution) -> list[dict]:
@@ -61,7 +62,7 @@ def walking_checks(model: Model, sol: Solution) -> list[dict]:
     full = sol.full_cycle(model)
     bw = model.params.body_weight
     down = {side: full.column(f"grf_y_{side}")[:-1] / bw > CONTACT_THRESHOLD_BW for side in SIDES}  # one period
-    return [_duration(sol), _flight(full, down), _double_support(full, down), _steps(model, full, down), _cadence(sol)]
+    return [_flight(full, down), _double_support(full, down), _steps(model, full, down), _cadence(sol), _duration(sol)]
 
 
 def duration_bounds(sol: Solution) -> tuple[float, float]:
@@ -110,7 +111,7 @@ def _double_support(full: Solution, down: dict[str, np.ndarray]) -> dict:
     passed = 0.0 < share <= DOUBLE_SUPPORT.value[1]
     what = "no double support: running or hopping" if share == 0.0 else "both feet on the ground all the time: standing" if share == 1.0 else "slower than walking"
     text = (f"double support {100 * share:.0f} % of the cycle" if passed else
-            f"double support {100 * share:.0f} % of the cycle ({what}), walking has 0-{100 * DOUBLE_SUPPORT.value[1]:.0f} %")
+            f"double support {100 * share:.0f} % of the cycle ({what}), walking has some, at most {100 * DOUBLE_SUPPORT.value[1]:.0f} %")
     return result(DOUBLE_SUPPORT, share, passed, "full cycle", None, None, text)
 
 
