@@ -10,8 +10,8 @@ import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 # the examples' own default is the paper's 50; J2 on 10 intervals has a flight phase and ends on the
-# 0.9 s duration bound (implausible: the intervention example's baseline would be refused), on 12 it walks
-INTERVALS = "12"
+# 0.9 s duration bound (implausible: the intervention example's baseline would be refused), on 11 it walks
+INTERVALS = "11"
 
 
 @pytest.fixture(scope="module")
