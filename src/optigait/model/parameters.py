@@ -426,7 +426,7 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>", expert: bool = False
     con = _flat_table(con_tab, _CONTACT_DIMS, "contact", extra=("n_elements", "tension"))
     n_el = con_tab.get("n_elements")
     if isinstance(n_el, bool) or not isinstance(n_el, int) or n_el < 1:
-        raise ParameterError(f"field 'contact.n_elements': must be a whole number >= 1, got {n_el!r}")
+        raise ParameterError(f"field 'contact.n_elements': must be a whole number >= 1, got {shown(n_el)}")
     if "tension" not in con_tab:
         raise ParameterError(f"field 'contact.tension': missing (allowed: {', '.join(TENSION_LAWS)}; \"none\" is the packaged model's)")
     contact = Contact(n_elements=n_el, tension=con_tab["tension"], **con)

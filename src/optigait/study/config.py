@@ -105,7 +105,7 @@ class StudyConfig:
 
     def __post_init__(self):
         if not isinstance(self.expert, bool):
-            raise StudyConfigError(f"expert: must be true or false, got {self.expert!r}")
+            raise StudyConfigError(f"expert: must be true or false, got {shown(self.expert)}")
         known = set(COST_FAMILY) | {METABOLIC} | {c.name for c in self.custom} | {w["name"] for w in self.weighted}
         self._check_weighted()
         names = [c.name for c in self.custom]
