@@ -280,7 +280,7 @@ def guess_data(start: Solution) -> dict | None:
     if not record or "mean" not in record:
         return None
     data = GaitData.from_record(record)
-    return data.record() if data.percent.size <= BAND_SAMPLES else data.resampled(BAND_SAMPLES, "the figures' band").record()
+    return data.record() if data.percent.size <= BAND_SAMPLES else data.resampled(BAND_SAMPLES).record()
 
 
 # ---------------------------------------------------------------------- tracking

@@ -259,4 +259,4 @@ def read_gait_data(
                 raise GaitDataError(f"{where}: column {s}_sd: SDs must be > 0")
     start_words = f" from {start:g} s" if start != time[0] else ""
     data = GaitData(percent, mean, sd, float(duration), float(speed), source=where + start_words, columns={s: origin[s] for s in mean})
-    return data.resampled(CYCLE_SAMPLES_KEPT, "kept evenly") if percent.size > CYCLE_SAMPLES_KEPT else data
+    return data.resampled(CYCLE_SAMPLES_KEPT) if percent.size > CYCLE_SAMPLES_KEPT else data

@@ -28,8 +28,9 @@ TRACKED = tuple(f"{s}_{side}" for side in SIDES for s in ANGLE_SIGNALS + GRF_SIG
 
 
 # A cycle read with more samples than this is resampled to this many, evenly (0.1 % of the
-# cycle apart): ten times finer than the finest mesh tracks (2 x 50 nodes per cycle, the paper's),
-# while a 1e6-row recording made a 434 MB solution.json
+# cycle apart): finer than the meshes solved (the paper's 50 intervals are 100 nodes a cycle, 200
+# intervals 400; a gait curve is smooth between samples 0.1 % apart), where a 1e6-row recording
+# made a 434 MB solution.json, copied into every prediction started from it
 CYCLE_SAMPLES_KEPT = 1000
 # A prediction keeps the data behind its guess for its figures only, at the figures' resolution
 # (plots.gait draws the band at 1 % steps; Winter's own data are at 2 %)
@@ -49,6 +50,7 @@ class GaitData:
     speed: float  # m/s
     source: str = ""
     columns: dict[str, str] = field(default_factory=dict)  # signal -> the file's column(s) it came from, as mapped
+    samples_read: int | None = None  # the samples of the cycle as read, where these are resampled (None: as read)
 
     def record(self) -> dict:
         """The data as solution.json keeps them (plain lists), so that a result folder shows and
@@ -57,6 +59,7 @@ class GaitData:
             "source": self.source, "cycle_duration_s": self.cycle_duration, "speed_m_s": self.speed, "columns": dict(self.columns),
             "percent": self.percent.tolist(), "mean": {k: v.tolist() for k, v in self.mean.items()},
             "sd": {k: v.tolist() for k, v in self.sd.items()}, "units": {k: "rad" if k in ANGLES else "BW" for k in self.mean},
+            **({"samples_read": self.samples_read} if self.samples_read is not None else {}),
         }
 
     @classmethod
@@ -64,16 +67,16 @@ class GaitData:
         return cls(
             np.asarray(record["percent"], dtype=float), {k: np.asarray(v, dtype=float) for k, v in record["mean"].items()},
             {k: np.asarray(v, dtype=float) for k, v in record["sd"].items()}, float(record["cycle_duration_s"]),
-            float(record["speed_m_s"]), record.get("source", ""), dict(record.get("columns", {})),
+            float(record["speed_m_s"]), record.get("source", ""), dict(record.get("columns", {})), record.get("samples_read"),
         )
 
-    def resampled(self, samples: int, why: str) -> "GaitData":
-        """The same cycle at ``samples`` evenly spaced percents (periodic linear interpolation);
-        its source says so, and ``why``."""
+    def resampled(self, samples: int) -> "GaitData":
+        """The same cycle at ``samples`` evenly spaced percents (periodic linear interpolation),
+        recording how many samples were read (``samples_read``)."""
         percent = 100.0 * np.arange(samples) / samples
         return GaitData(
             percent, {k: self.at(k, percent) for k in self.mean}, {k: self.at(k, percent, sd=True) for k in self.sd},
-            self.cycle_duration, self.speed, f"{self.source}, {self.percent.size} samples resampled to {samples} ({why})", dict(self.columns),
+            self.cycle_duration, self.speed, self.source, dict(self.columns), self.samples_read or self.percent.size,
         )
 
     @property

@@ -110,13 +110,14 @@ def test_a_cycle_of_many_samples_is_kept_at_a_bounded_number_and_a_prediction_ke
     t = np.linspace(0.0, 1.2, rows + 1)
     fine = {k: np.interp(t, _cycle()["time"], v) for k, v in _cycle().items()}
     data = read_gait_data([write_mot(tmp_path / "fine.mot", fine, True)], BW)
-    assert data.percent.size == CYCLE_SAMPLES_KEPT and f"{rows} samples resampled to {CYCLE_SAMPLES_KEPT}" in data.source
+    assert data.percent.size == CYCLE_SAMPLES_KEPT and data.record()["samples_read"] == rows
     coarse = read_gait_data([write_mot(tmp_path / "coarse.mot", _cycle(), True)], BW)
     assert np.max(np.abs(data.at("knee_r", coarse.percent) - coarse.mean["knee_r"])) < 1e-9  # the same cycle
     # a prediction started from the tracking of those data keeps them at the figures' resolution
     start = SimpleNamespace(meta={"tracked_data": data.record()})
     kept = guess_data(start)
     assert len(kept["percent"]) == BAND_SAMPLES and len(json.dumps(kept)) < len(json.dumps(data.record())) / 5
+    assert kept["samples_read"] == rows and kept["source"] == data.source
     assert guess_data(SimpleNamespace(meta={"tracked_data": {"source": "Winter"}})) is None
 
 
