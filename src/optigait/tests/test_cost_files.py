@@ -26,10 +26,15 @@ weight = 1e-5
 """
 
 
+# J2 (and this cost) on 10 intervals has a flight phase and ends on the 0.9 s duration bound:
+# the verdict calls it implausible (exit 3); on 11 intervals it walks
+INTERVALS = 11
+
+
 @pytest.fixture(scope="module")
 def guess(model, tmp_path_factory):
     folder = tmp_path_factory.mktemp("cost-files") / "track"
-    sol = track(model, Settings(intervals=10), progress=None)
+    sol = track(model, Settings(intervals=INTERVALS), progress=None)
     assert sol.converged
     sol.save(folder)
     return folder
@@ -39,7 +44,7 @@ def test_a_cost_file_of_two_terms_is_solved_and_records_both(tmp_path, capsys, g
     cost_file = tmp_path / "smooth.toml"
     cost_file.write_text(TWO_TERMS)
     out = tmp_path / "out"
-    r = in_process(capsys, "predict", "--cost-file", cost_file, "--guess", guess, "--intervals", 10, "--out", out, "--no-figures", "--quiet")
+    r = in_process(capsys, "predict", "--cost-file", cost_file, "--guess", guess, "--intervals", INTERVALS, "--out", out, "--no-figures", "--quiet")
     assert r.returncode == 0, r.stderr
     meta = json.loads((out / "solution.json").read_text())
     assert meta["converged"] and meta["problem"]["cost_name"] == "J2 and smoothness"
@@ -55,7 +60,7 @@ def test_a_cost_file_of_two_terms_is_solved_and_records_both(tmp_path, capsys, g
 @pytest.mark.parametrize(
     "text, words",
     [
-        ('name = "x"\n[[terms]]\ntype = "smoothness"\nweight = 1.0\n', "terms[0].type: unknown term 'smoothness'"),
+        ('name = "x"\n[[terms]]\ntype = "smoothness"\nweight = 1.0\n', "terms[0].type: unknown term type (one of effort"),
         ('name = "x"\n[[terms]]\ntype = "effort"\np = 2\n', "terms[0].weight: missing"),
         ('name = "x"\n[[terms]]\ntype = "effort"\nweight = -1.0\np = 2\n', "terms[0].weight: must be > 0"),
         ('name = "x"\n[[terms]]\ntype = "device_work"\nweight = 1.0\n', "terms[0].type: device_work needs a device on the model"),
@@ -110,7 +115,7 @@ def test_study_files_take_weighted_costs_as_tables_and_files(tmp_path):
     "costs, words",
     [
         ('["J2", {name = "w", terms = [{type = "effort", weight = 0.0, p = 2}]}]', "costs[1].terms[0].weight: must be > 0"),
-        ('["J2", {name = "J4", terms = [{type = "effort", weight = 1.0, p = 2}]}]', "costs[1].name: 'J4' is taken"),
+        ('["J2", {name = "J4", terms = [{type = "effort", weight = 1.0, p = 2}]}]', "costs[1].name: taken (each cost needs its own name"),
         ('["J2", {file = "missing.toml"}]', "costs[1].file: missing.toml: not a readable TOML file"),
         ('["J2", {name = "w", weight = 1.0}]', "costs[1].weight: unknown key"),
     ],

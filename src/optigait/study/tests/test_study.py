@@ -154,12 +154,12 @@ def test_study_on_an_external_scheduler_reports_a_failed_solve(tmp_path, seeds):
     "text, words",
     [
         ("colour = 1\n", "colour: unknown key"),
-        ('costs = ["J2", "J11"]\n', "costs: the family does not define 'J11'"),
+        ('costs = ["J2", "J11"]\n', "costs[1]: not a cost the family defines"),
         ("nodes = 2\n", "nodes: must be a whole number of intervals in [5, 2000]"),
         ("max_iterations = 0\n", "max_iterations: must be a whole number of iterations in [1, 100000]"),
-        ('guesses = ["J7"]\n', "guesses: 'J7' is not allowed"),
-        ('[[variants]]\nname = "baseline"\n', "variants[0].name: 'baseline' is taken"),
-        ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: 'a' is taken"),
+        ('guesses = ["J7"]\n', "guesses[0]: not allowed (allowed: 'tracking' and first"),
+        ('[[variants]]\nname = "baseline"\n', "variants[0].name: taken (each variant needs its own name"),
+        ('[[variants]]\nname = "a"\n[[variants]]\nname = "a"\n', "variants[1].name: taken (each variant needs its own name"),
         ('[[variants]]\nname = "a"\n[variants.set]\n"joints.knee.phi_max" = "0"\n', "variants[0]: joints.knee.phi_max: give a unit"),
         ('[[variants]]\nname = "a"\nset = 3\n', "variants[0].set"),
         ('cycle = "half"\n[[variants]]\nname = "a"\n[variants.set]\n"muscles.vasti_r.f_max" = "x0.5"\n',
@@ -202,7 +202,7 @@ def test_defaults_are_the_papers_protocol():
     priority = priorities(tasks)
     assert priority["baseline/tracking"] == 15 and priority["baseline/J2-from-tracking"] == 7
     assert {p for k, p in priority.items() if k not in ("baseline/tracking", "baseline/J2-from-tracking")} == {0}
-    with pytest.raises(StudyConfigError, match="custom.name"):
+    with pytest.raises(StudyConfigError, match=r"custom\[0\]\.name: taken"):
         config_from_dict({"custom": [{"name": "J3", "p": 2.0}]})
 
 
