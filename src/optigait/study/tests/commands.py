@@ -13,7 +13,7 @@ from optigait.study.runner import prepare_folder
 
 # every solve of these studies converges in 215 iterations or fewer; one setting for all of
 # them, so that their tracking and J2 solves have the same task digest and can be shared
-SETTINGS = "intervals = 25\ntolerance = 1e-4\nmax_iterations = 400\n"
+SETTINGS = "intervals = 20\ntolerance = 1e-4\nmax_iterations = 400\n"
 SMALL = SETTINGS + 'costs = ["J2", "J4"]\n'
 SHARED = ("tracking", "J2-from-tracking")  # the first two solves of every study of SETTINGS
 

@@ -55,15 +55,15 @@ def test_small_study_produces_summary_figures_and_report(small):
     assert len(lines) == 4 and lines[-1].count("#") == 30
 
 
-def test_report_only_rebuilds_from_saved_solves(small):
+def test_report_only_rebuilds_from_saved_solves(small, capsys):
     out = small["out"]
     (out / "report.html").unlink()
-    r = study("--report-only", str(out))
+    r = in_process(capsys, "study", "--report-only", out)
     assert r.returncode == 0 and (out / "report.html").is_file()
 
 
-def test_rerun_skips_finished_solves(small, monkeypatch):
-    r = study("--config", str(small["cfg"]), "--out", str(small["out"]), "--workers", "2")
+def test_rerun_skips_finished_solves(small, monkeypatch, capsys):
+    r = in_process(capsys, "study", "--config", small["cfg"], "--out", small["out"], "--workers", "2")
     assert r.returncode == 0
     assert r.stdout.count("finished earlier") == 4
     # nothing left to solve: no workers are started for it
@@ -181,7 +181,7 @@ def test_unreachable_scheduler_and_foreign_folder(tmp_path, small):
     assert r.returncode == 2 and "--scheduler: cannot reach" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
     other = tmp_path / "other.toml"
-    other.write_text(SMALL.replace("intervals = 25", "intervals = 30"))
+    other.write_text(SMALL.replace("intervals = 20", "intervals = 30"))
     before = {p: p.stat().st_mtime_ns for p in small["out"].rglob("*") if p.is_file()}
     r = study("--config", str(other), "--out", str(small["out"]))
     assert r.returncode == 2 and "different configuration" in r.stderr
