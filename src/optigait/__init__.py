@@ -11,7 +11,7 @@ first use so that ``import optigait`` and the command line's input checks stay f
 import importlib
 import os
 
-__version__ = "0.11.0"
+__version__ = "0.12.0"
 
 # One BLAS thread inside MUMPS, set here because this runs before CasADi loads its BLAS in any
 # front end (command line, library, Dask worker): on small machines it is faster, and the thread
