@@ -36,22 +36,23 @@ FLIGHT = Limit(
     "exceeds 2 % BW, as the gait metrics' stance)",
 )
 DOUBLE_SUPPORT = Limit(
-    "double_support", (0.0, 0.5), "of the cycle",
+    "double_support", (0.0, 0.8), "of the cycle",
     "walking has two double-support phases, together about 20 % of the cycle at natural speed (stance 60-62 % of the "
     "cycle: Murray et al. 1964, J Bone Joint Surg 46-A:335-360; Winter 1991) and more the slower the walk; none is "
-    "running or hopping, more than half the cycle (stance 75 %) is beyond slow walking, and all of it is standing",
+    "running or hopping, and all of it is standing. The upper bound is ours, wide enough for the slow, long double "
+    "support of pathological walking (a weakened or hemiparetic gait, the interventions' questions): 80 % of the cycle",
 )
 STEP_LENGTH = Limit(
-    "step_length", (0.2, 1.1), "m",
+    "step_length", (0.1, 1.1), "m",
     "slow to fast walking of adults: steps of about 0.45 m slow to 0.85 m fast (Oberg et al. 1993, J Rehabil Res Dev "
-    "30:210-223, 233 adults 10-79 years; free-speed strides of 1.56 m, Murray et al. 1964), generous: under half the "
-    "slowest and 1.3 times the longest step",
+    "30:210-223, 233 adults 10-79 years; free-speed strides of 1.56 m, Murray et al. 1964), generous: 1.3 times the "
+    "longest step, and down to 0.1 m (ours) for shuffling steps (a Parkinsonian gait) and small children",
 )
 CADENCE = Limit(
-    "cadence", (50.0, 160.0), "steps/min",
+    "cadence", (40.0, 200.0), "steps/min",
     "slow to fast walking of adults: 87, 105 and 123 steps/min slow, natural and fast (Winter 1991), cadence and "
     "stride length rising together with speed (Grieve & Gear 1966, Ergonomics 9:379-399; Oberg et al. 1993), "
-    "generous beyond both ends",
+    "generous beyond both ends (ours: 200 holds children's faster cadence)",
 )
 # in this order: what tells a walk first (the last line of a solve names the first finding)
 WALKING_LIMITS = (FLIGHT, DOUBLE_SUPPORT, STEP_LENGTH, CADENCE, DURATION)

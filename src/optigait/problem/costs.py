@@ -289,13 +289,12 @@ def named_cost(name: str) -> CostTerm:
 # scaling's 1e-300 floor, and IPOPT, seeing an objective of 1e-300, stopped at a point worse
 # than its start. The range leaves 200 orders for the terms and their derivatives.
 WEIGHT_RANGE = (1e-100, 1e100)
-# Float64 keeps 16 digits (epsilon 2.2e-16) and IPOPT resolves the objective, scaled to 1, to
-# its tolerance (1e-6 by default): a term weighted 1e-12 of another moves the objective by more
-# than the tolerance only where its raw value is 1e6 times the other's, and one 1e-16 of it is
-# lost in the sum's rounding. The raw terms span 1.6e-7 (effort p = 10 at J2's optimum) to 4.3e3
-# (accelerations) at 15 intervals (every term type at the tracking guess and J2's optimum,
-# 2026-12-22), so 1e12 still lets any term be weighted up to the size of any other.
-MAX_WEIGHT_RATIO = 1e12
+# Float64 keeps 16 digits (epsilon 2.2e-16): a weighted term below 2.2e-16 of another is lost
+# in the sum's rounding. The raw terms span 1.7e-9 (J4's effort, p = 10, at its optimum: the
+# paper's study) to 4.3e3 (accelerations at the tracking guess, 15 intervals, 2026-12-22), 12.4
+# orders, so weights up to ~3e12 apart are needed to make any two terms equal, and weights more
+# than 2.2e-16 / 3e12 ~ 1e-28 apart lose the lighter term whatever the raw values are.
+MAX_WEIGHT_RATIO = 1e28
 
 
 def check_weights(terms: tuple[CostTerm, ...]) -> None:

@@ -68,7 +68,7 @@ WEIGHTED = 'name = "x"\n[[terms]]\ntype = "effort"\nweight = {a}\np = 2\n[[terms
     [
         ("1e-300", "1.0", "terms[0].weight: must be 0 or in [1e-100, 1e+100]"),
         ("1e200", "1.0", "terms[0].weight: must be 0 or in [1e-100, 1e+100]"),
-        ("1.0", "1e-13", "terms[1].weight: 1e-13 is below 1e-12 times terms[0]'s 1"),
+        ("1.0", "1e-29", "terms[1].weight: 1e-29 is below 1e-28 times terms[0]'s 1"),
     ],
 )
 def test_a_cost_file_weight_that_vanishes_in_floating_point_is_refused(tmp_path, monkeypatch, capsys, no_solve, a, b, words):

@@ -197,5 +197,5 @@ def test_steps_and_cadence_outside_walking_are_found(solved, model):
     sol.states[:, sol.state_names.index("trunk_x")] *= 2.0  # strides twice as long: 1.5 m steps
     sol.time = 4.0 * sol.time  # a quarter of the cadence: 26 steps/min
     found = _findings(model, sol)
-    assert found["step_length"]["value"] > STEP_LENGTH.value[1] and "walking's steps are 0.2-1.1 m" in found["step_length"]["text"]
+    assert found["step_length"]["value"] > STEP_LENGTH.value[1] and "walking's steps are 0.1-1.1 m" in found["step_length"]["text"]
     assert found["cadence"]["value"] == pytest.approx(60.0 / sol.duration) and found["cadence"]["value"] < CADENCE.value[0]
