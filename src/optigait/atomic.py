@@ -35,28 +35,47 @@ def write_text(path: str | Path, text: str) -> Path:
     return Path(path)
 
 
+def through_link(folder: str | Path) -> Path:
+    """Where writing ``folder`` goes: a symbolic link to something is written where it points
+    (the link is the user's way of naming that folder and stays), anything else is itself (a
+    dangling link is refused before any work by results/folders.py, and replaced as it is in
+    optigait's own folders). Resolved once per check and once per save, so both see one target."""
+    folder = Path(folder)
+    return Path(os.path.realpath(folder)) if folder.is_symlink() and folder.exists() else folder
+
+
 @contextmanager
 def atomic_folder(folder: str | Path) -> Iterator[Path]:
     """Yield a temporary folder to fill; on success it takes the place of ``folder`` (an
-    existing one is moved aside first and then removed). Holds ``folder``'s lock throughout,
-    and first removes the temporaries that dead processes left beside it."""
-    folder = Path(folder)
+    existing one, or a file, is moved aside first and then removed). Holds ``folder``'s lock
+    throughout, and first removes the temporaries that dead processes left beside it."""
+    folder = through_link(folder)
     folder.parent.mkdir(parents=True, exist_ok=True)
     with target_lock(folder):
         clear_stale_temporaries(folder)
         tmp = _new_temporary(folder, "tmp")
         try:
             yield tmp
-            if folder.exists() or folder.is_symlink():
-                old = _new_temporary(folder, "old")
-                os.replace(folder, old)
-                os.replace(tmp, folder)
-                _remove(old)
-            else:
-                os.replace(tmp, folder)
+            _replace(folder, tmp)
         except BaseException:
             _remove(tmp)
             raise
+
+
+def _replace(folder: Path, tmp: Path) -> None:
+    """Rename ``tmp`` onto ``folder``, moving what is there aside under a name that nothing
+    holds yet (renaming a file or a link onto an existing folder fails), back if that fails."""
+    if not (folder.exists() or folder.is_symlink()):
+        os.replace(tmp, folder)
+        return
+    old = _unused_name(folder, "old")
+    os.replace(folder, old)
+    try:
+        os.replace(tmp, folder)
+    except BaseException:
+        os.replace(old, folder)
+        raise
+    _remove(old)
 
 
 # A temporary's name says whose it is: ".<target>.<tmp|old>-<host>-<pid>-<random>". A kill -9
@@ -69,14 +88,23 @@ _OWNED = re.compile(r"\.(?:tmp|old)-(?P<host>.+)-(?P<pid>\d+)-[0-9a-f]+")
 def _new_temporary(folder: Path, kind: str) -> Path:
     """A new empty folder beside ``folder``, named for its owner. Made by a plain mkdir, so it
     gets the mode any folder of the user gets (0o777 & ~umask); tempfile.mkdtemp's is 0700."""
-    owner = f".{folder.name}.{kind}-{socket.gethostname()}-{os.getpid()}-"
     while True:
-        tmp = folder.with_name(owner + os.urandom(4).hex())
+        tmp = _unused_name(folder, kind)
         try:
             tmp.mkdir(mode=0o777)
             return tmp
         except FileExistsError:
             continue
+
+
+def _unused_name(folder: Path, kind: str) -> Path:
+    """A temporary's name beside ``folder`` that nothing holds now; made by nobody else after
+    this, as it holds this process's id and clear_stale_temporaries leaves a live one's alone."""
+    owner = f".{folder.name}.{kind}-{socket.gethostname()}-{os.getpid()}-"
+    while True:
+        name = folder.with_name(owner + os.urandom(4).hex())
+        if not (name.exists() or name.is_symlink()):
+            return name
 
 
 def clear_stale_temporaries(folder: str | Path) -> list[Path]:

@@ -81,3 +81,22 @@ def test_a_folder_is_written_where_its_parents_are_still_missing(tmp_path):
     with atomic_folder(tmp_path / "study" / "solves" / "J2") as tmp:
         (tmp / "a.csv").write_text("")
     assert [p.name for p in (tmp_path / "study" / "solves").iterdir()] == ["J2"]  # no lock file or temporary left
+
+
+def test_a_save_through_a_link_writes_where_it_points_and_keeps_the_link(tmp_path):
+    real, link = tmp_path / "real", tmp_path / "link"
+    real.mkdir()
+    (real / "solution.json").write_text("{}\n")
+    link.symlink_to(real)
+    with atomic_folder(link) as tmp:
+        (tmp / "new.csv").write_text("1,2\n")
+    assert link.is_symlink() and [p.name for p in real.iterdir()] == ["new.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]  # no ".link.old-..." left
+
+
+def test_a_file_where_an_own_folder_goes_is_replaced_without_a_leftover(tmp_path):
+    entry = tmp_path / "entry"  # a broken cache entry: a file, replaced whatever it holds
+    entry.write_text("not a folder\n")
+    with atomic_folder(entry) as tmp:
+        (tmp / "solution.json").write_text("{}\n")
+    assert [p.name for p in entry.iterdir()] == ["solution.json"] and [p.name for p in tmp_path.iterdir()] == ["entry"]
