@@ -496,6 +496,7 @@ def _run(cfg, out, workers, scheduler, progress, command) -> StudyResult:
     import io
     import time
 
+    from .results.folders import writing
     from .study.runner import StudyError, check_workers, run_study
 
     folder = Path(out)
@@ -503,15 +504,12 @@ def _run(cfg, out, workers, scheduler, progress, command) -> StudyResult:
     try:
         check_workers(workers)
         stream = sys.stdout if progress == "stdout" else progress or io.StringIO()  # "stdout": the stream of the call's time
-        run_study(cfg, folder, scheduler=scheduler, workers=workers, stream=stream)
-    except StudyError as exc:
-        text = str(exc)
-        for name in ("scheduler", "workers"):
-            if text.startswith(f"{name}: "):
-                raise InputError(name, text.removeprefix(f"{name}: ")) from None
-        raise InputError("out", text) from None
-    wall = time.perf_counter() - t0
-    report = study_report(folder, cfg, wall, command)
+        with writing(folder, "out", "study"):  # run_study's lock, held on over the report this run writes
+            run_study(cfg, folder, scheduler=scheduler, workers=workers, stream=stream)
+            wall = time.perf_counter() - t0
+            report = study_report(folder, cfg, wall, command)
+    except StudyError as exc:  # of the field it names (scheduler, workers, out), else of the study folder
+        raise InputError(exc.field or "out", exc.problem) from None
     summary = folder / ("speeds.csv" if cfg.speeds else "variants.csv" if cfg.variants else "summary.csv")
     return StudyResult(folder, report, summary, wall, tuple(_unsolved(folder, cfg)))
 

@@ -14,7 +14,7 @@ from urllib.parse import urlsplit
 from ..errors import InputError
 from ..atomic import write_text
 from ..model import Model
-from ..results.folders import STUDY_FILE, check_target
+from ..results.folders import STUDY_FILE, check_target, writing
 from .config import StudyConfig
 from .limits import MAX_WORKERS
 from .tasks import Task, finished_earlier, plan, priorities, run_task, variant_folder
@@ -40,7 +40,7 @@ def check_folder(folder: Path, config: StudyConfig) -> dict | None:
     model_digest = Model().params.digest()
     record = {"config": config.to_dict(), "config_digest": config.digest(), "model_digest": model_digest}
     if kind == "study":
-        old = json.loads((folder / STUDY_FILE).read_text())
+        old = _study_record(folder)
         if old.get("config_digest") != record["config_digest"] or old.get("model_digest") != model_digest:
             raise StudyError(
                 f"study folder '{folder}' was made by a different configuration (digest {old.get('config_digest')}, "
@@ -48,6 +48,18 @@ def check_folder(folder: Path, config: StudyConfig) -> dict | None:
             )
         return None
     return record
+
+
+def _study_record(folder: Path) -> dict:
+    """The study.json of an existing study folder; StudyError (of ``out``) when it is no record."""
+    path = folder / STUDY_FILE
+    try:
+        old = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise StudyError("out", f"'{path}' is not a study record ({type(exc).__name__}); give another folder") from None
+    if not isinstance(old, dict):
+        raise StudyError("out", f"'{path}' is not a study record (a JSON {type(old).__name__}, not an object); give another folder")
+    return old
 
 
 def create_folder(folder: Path, record: dict) -> None:
@@ -109,8 +121,15 @@ def run_study(
     stream: TextIO = sys.stdout,
 ) -> list[dict]:
     """Run every task not yet finished; return the metadata of all tasks in plan order. The
-    finished ones are reported first; workers start only when something is left to solve."""
+    finished ones are reported first; workers start only when something is left to solve.
+    Holds the study folder's lock (locks.py) throughout: a second run into it is refused with
+    a FolderBusy of ``out`` before it starts a worker, instead of solving the same tasks."""
     folder = Path(folder)
+    with writing(folder, "out", "study"):
+        return _run_locked(config, folder, scheduler, workers, stream)
+
+
+def _run_locked(config: StudyConfig, folder: Path, scheduler: str | None, workers: int | None, stream: TextIO) -> list[dict]:
     record = check_folder(folder, config)
     tasks = [t for v in config.variant_names for t in plan(config, v)]
     where = {v: variant_folder(folder, config, v).resolve() for v in config.variant_names}

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..atomic import atomic_folder
 from ..errors import TrackingNotConverged
+from ..locks import FolderBusy, target_lock
 from ..model.variants import BASELINE
 from ..results import SolutionError, load_solution
 from ..results.solution import META_FILE
@@ -182,7 +183,6 @@ def finished_earlier(task: Task, study: Path, config: StudyConfig) -> dict | Non
 def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     """Solve one task (on a Dask worker) and return its metadata. ``dependencies`` are the
     results of the tasks it depends on; Dask passes them so that the order is respected."""
-    from ..pipeline import describe, guess_from_solution, guess_note, solve_cycle, solve_gait, track
     from .config import config_from_dict
 
     config = config_from_dict(config_dict)
@@ -191,50 +191,84 @@ def run_task(task: Task, study: str, config_dict: dict, *dependencies) -> dict:
     done = finished(Path(study), task, digest)
     if done is not None:  # finished since the study looked (another run of it)
         return dict(done, skipped=True)
-    folder = task_folder(Path(study), task.id)
-    settings = task_settings(config, task)
     try:
-        if task.kind == "track":
-            sol = track(model, settings, progress=None)
-        else:
-            guess, guess_id = _guess(Path(study), task, model)
-            start, limits, words = guess, None, ""
-            if task.start:
-                from .starts import START_LIMITS, apply_start
-
-                spec = dict(task.start)
-                start, limits = apply_start(model, guess, spec["kind"], spec["seed"]), START_LIMITS
-                words = f", start {spec['kind']} (seed {spec['seed']})"
-            sol = solve_gait(
-                model,
-                config.cost(task.cost, model),
-                settings,
-                guess_from_solution(start, settings, model),
-                progress=None,
-                guess_description=f"study task {guess_id}" + ("" if guess_id == task.guess else f" ({task.guess} did not converge)")
-                + words + guess_note(guess, solve_cycle(model, settings)),
-                ipopt=limits,
-            )
-            if task.start:
-                sol.meta["start"] = dict(task.start)
-            sol.meta["guess_converged"] = guess.converged
-            if task.speed is not None:
-                sol.meta["guess_task"] = guess_id
-        describe(model, sol, config.variant(task.variant))
+        sol = _solve(task, Path(study), config, model)
         sol.meta["task"] = dict(task.record(), digest=digest)
-        sol.save(folder, ours=True)  # inside the study folder, checked as such: the study's own
-        return dict(sol.meta, skipped=False)
+        return _save_once(Path(study), task, digest, lambda folder: sol.save(folder, ours=True), True) or dict(sol.meta, skipped=False)
+    except FolderBusy as exc:  # another process is writing this task's folder: its solve is left to it
+        return dict(_failure(task, digest, exc), skipped=False)
     except Exception as exc:  # a failed solve is a result too: recorded, never chosen
-        meta = {
-            "status": f"failed: {type(exc).__name__}: {exc}",
-            "converged": False,
-            "objective": None,
-            "iterations": None,
-            "task": dict(task.record(), digest=digest),
-            "traceback": traceback.format_exc(),
-        }
-        _write_failure(folder, meta)
-        return dict(meta, skipped=False)
+        meta = _failure(task, digest, exc)
+        try:
+            return _save_once(Path(study), task, digest, lambda folder: _write_failure(folder, meta), False) or dict(meta, skipped=False)
+        except FolderBusy:
+            return dict(meta, skipped=False)
+
+
+def _solve(task: Task, study: Path, config: StudyConfig, model):
+    """The task's solve (tracking, or a prediction from its guess), described."""
+    from ..pipeline import describe, guess_from_solution, guess_note, solve_cycle, solve_gait, track
+
+    settings = task_settings(config, task)
+    if task.kind == "track":
+        sol = track(model, settings, progress=None)
+    else:
+        guess, guess_id = _guess(study, task, model)
+        start, limits, words = guess, None, ""
+        if task.start:
+            from .starts import START_LIMITS, apply_start
+
+            spec = dict(task.start)
+            start, limits = apply_start(model, guess, spec["kind"], spec["seed"]), START_LIMITS
+            words = f", start {spec['kind']} (seed {spec['seed']})"
+        sol = solve_gait(
+            model,
+            config.cost(task.cost, model),
+            settings,
+            guess_from_solution(start, settings, model),
+            progress=None,
+            guess_description=f"study task {guess_id}" + ("" if guess_id == task.guess else f" ({task.guess} did not converge)")
+            + words + guess_note(guess, solve_cycle(model, settings)),
+            ipopt=limits,
+        )
+        if task.start:
+            sol.meta["start"] = dict(task.start)
+        sol.meta["guess_converged"] = guess.converged
+        if task.speed is not None:
+            sol.meta["guess_task"] = guess_id
+    describe(model, sol, config.variant(task.variant))
+    return sol
+
+
+def _save_once(study: Path, task: Task, digest: str, write, over_failure: bool) -> dict | None:
+    """``write(folder)`` the task's folder under its lock, unless it holds this task's record
+    by then (another process's, saved while this one solved) that must stay: a solve, or, when
+    not ``over_failure`` (this one's is a failure), any record. That one is kept and its
+    metadata returned, marked skipped. FolderBusy while another process writes it."""
+    folder = task_folder(study, task.id)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    with target_lock(folder):  # re-entrant: the save inside takes it again
+        done = finished(study, task, digest)
+        if done is not None and not (over_failure and _failed(done)):
+            return dict(done, skipped=True)
+        write(folder)
+    return None
+
+
+def _failure(task: Task, digest: str, exc: Exception) -> dict:
+    return {
+        "status": f"failed: {type(exc).__name__}: {exc}",
+        "converged": False,
+        "objective": None,
+        "iterations": None,
+        "task": dict(task.record(), digest=digest),
+        "traceback": traceback.format_exc(),
+    }
+
+
+def _failed(meta: dict) -> bool:
+    """A record of a solve that raised (``_failure``), not of one that ended."""
+    return str(meta.get("status", "")).startswith("failed: ")
 
 
 def _guess(study: Path, task: Task, model):
