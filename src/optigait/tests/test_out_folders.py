@@ -2,13 +2,15 @@
 empty folder or one of their own kind (results/folders.py), never over the working directory,
 never while another process writes it; checked before any solve."""
 
+import os
+
 import numpy as np
 import pytest
 
 from optigait import api
 from optigait.errors import InputError
 from optigait.locks import FolderBusy
-from optigait.results.folders import folder_kind
+from optigait.results.folders import folder_kind, writing
 from optigait.results.tests.synthetic import half_cycle
 from optigait.tests.commands import in_process
 from optigait.tests.holders import held_elsewhere
@@ -158,3 +160,80 @@ def test_a_broken_cache_entry_is_replaced_and_a_busy_one_left_to_its_writer(tmp_
     with held_elsewhere(entry):  # another process caching the same solution: left to it
         assert pipeline.cached_tracking(model, settings, progress=None)[0] is solution
     assert sorted(p.name for p in entry.iterdir()) == ["cached.json", "solution.json"]  # as the other writer left it
+
+
+def test_save_through_a_link_to_a_result_folder_replaces_what_it_points_to_and_keeps_the_link(tmp_path, solution):
+    real = solution.save(tmp_path / "real")
+    (real / "figures").mkdir()  # of the earlier result: replaced with it
+    (tmp_path / "link").symlink_to(real)
+    solution.save(tmp_path / "link")
+    assert (tmp_path / "link").is_symlink() and folder_kind(real) == "result"
+    assert sorted(p.name for p in real.iterdir()) == ["solution.json", "trajectory.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]  # no temporary, no lock file left
+
+
+def test_out_onto_a_dangling_link_is_refused_before_any_solve(tmp_path, monkeypatch, capsys, no_solve):
+    monkeypatch.setenv("OPTIGAIT_CACHE", str(tmp_path / "cache"))
+    (tmp_path / "link").symlink_to(tmp_path / "gone")
+    line = one_line(in_process(capsys, "predict", "--cost", "J2", "--out", tmp_path / "link"))
+    assert line == f"optigait predict: error: --out: '{tmp_path / 'link'}' is a symbolic link to '{tmp_path / 'gone'}', which does not exist"
+    assert [p.name for p in tmp_path.iterdir()] == ["link"]
+
+
+@pytest.mark.parametrize("name", [".DS_Store", "Thumbs.db"])
+def test_a_folder_holding_only_a_desktops_file_is_filled_as_an_empty_one(tmp_path, solution, name):
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / name).write_text("")
+    assert folder_kind(tmp_path / "out") == "empty"
+    assert folder_kind(solution.save(tmp_path / "out")) == "result"
+
+
+@pytest.mark.parametrize("record, found", [("garbage", "JSONDecodeError"), ("[1, 2]", "a JSON list, not an object")])
+def test_a_corrupt_study_record_in_out_is_refused_and_kept(tmp_path, capsys, no_solve, record, found):
+    (tmp_path / "study").mkdir()
+    (tmp_path / "study" / "study.json").write_text(record)
+    line = one_line(in_process(capsys, "study", "--out", tmp_path / "study"))
+    assert line == f"optigait study: error: --out: '{tmp_path / 'study' / 'study.json'}' is not a study record ({found}); give another folder"
+    assert [p.name for p in tmp_path.iterdir()] == ["study"] and (tmp_path / "study" / "study.json").read_text() == record
+
+
+@pytest.mark.parametrize("argv", [["study"], ["sweep", "--speeds", "1.0,1.2"], ["landscape", "--starts", "2"]])
+def test_a_second_study_into_one_out_is_refused_before_any_worker(tmp_path, capsys, no_solve, argv):
+    with held_elsewhere(tmp_path / "study"):
+        line = one_line(in_process(capsys, *argv, "--out", tmp_path / "study"))
+    assert line.startswith(f"optigait {argv[0]}: error: --out: another optigait process (pid ") and f"is writing '{tmp_path / 'study'}' now" in line, line
+    assert not any(tmp_path.iterdir())  # nothing made, the holder's lock file gone with it
+
+
+def test_a_failed_writer_keeps_the_folders_another_writer_made_meanwhile(tmp_path, monkeypatch):
+    target, made_first = tmp_path / "new" / "deeper" / "out", tmp_path / "new"
+    mkdir = type(tmp_path).mkdir
+
+    def racing(self, *args, **kw):  # another writer makes the parents just before this one
+        if self == made_first and not made_first.exists():
+            os.makedirs(target.parent)
+        return mkdir(self, *args, **kw)
+
+    monkeypatch.setattr(type(tmp_path), "mkdir", racing)
+    with pytest.raises(RuntimeError, match="the solve failed"):
+        with writing(target, "out"):
+            raise RuntimeError("the solve failed")  # nothing saved: this writer's folders go, the other's stay
+    assert target.parent.is_dir() and not any(target.parent.iterdir())
+
+
+def test_a_writer_makes_its_parents_again_when_a_refused_one_removed_them(tmp_path, monkeypatch):
+    from optigait.results import folders
+
+    target, lock = tmp_path / "new" / "out", folders.target_lock
+
+    def removed_first(folder):  # the other writer's _remove_empty, between this one's mkdir and lock
+        if not removed:
+            removed.append(folder.parent)
+            folder.parent.rmdir()
+        return lock(folder)
+
+    removed = []
+    monkeypatch.setattr(folders, "target_lock", removed_first)
+    with writing(target, "out"):
+        assert removed == [target.parent] and target.parent.is_dir()
+    assert not (tmp_path / "new").exists()  # made by this call and left empty: removed
