@@ -323,8 +323,6 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 def cmd_study(args: argparse.Namespace) -> int:
     """The paper's study: tracking, J2 from it, every other cost from both guesses."""
-    import json
-
     from .api import study_report
     from .study.config import config_from_dict
     from .results.folders import STUDY_FILE
@@ -334,7 +332,15 @@ def cmd_study(args: argparse.Namespace) -> int:
         marker = folder / STUDY_FILE
         if not marker.is_file():
             raise UsageError(f"--report-only: '{folder}' is not a study folder ({STUDY_FILE} missing)")
-        config = config_from_dict(json.loads(marker.read_text())["config"])
+        from .study.runner import study_record
+
+        try:
+            doc = study_record(folder).get("config")
+            if not isinstance(doc, dict):
+                raise UsageError(f"--report-only: '{marker}' holds no study configuration")
+            config = config_from_dict(doc)
+        except InputError as exc:
+            raise UsageError(f"--report-only: {exc.problem}") from None
         print(f"wrote {study_report(folder, config, command=_command_line(args))}")
         return 0
     from . import api

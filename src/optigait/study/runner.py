@@ -40,7 +40,7 @@ def check_folder(folder: Path, config: StudyConfig) -> dict | None:
     model_digest = Model().params.digest()
     record = {"config": config.to_dict(), "config_digest": config.digest(), "model_digest": model_digest}
     if kind == "study":
-        old = _study_record(folder)
+        old = study_record(folder)
         if old.get("config_digest") != record["config_digest"] or old.get("model_digest") != model_digest:
             raise StudyError(
                 f"study folder '{folder}' was made by a different configuration (digest {old.get('config_digest')}, "
@@ -50,7 +50,7 @@ def check_folder(folder: Path, config: StudyConfig) -> dict | None:
     return record
 
 
-def _study_record(folder: Path) -> dict:
+def study_record(folder: Path) -> dict:
     """The study.json of an existing study folder; StudyError (of ``out``) when it is no record."""
     path = folder / STUDY_FILE
     try:

@@ -197,6 +197,17 @@ def test_a_corrupt_study_record_in_out_is_refused_and_kept(tmp_path, capsys, no_
     assert [p.name for p in tmp_path.iterdir()] == ["study"] and (tmp_path / "study" / "study.json").read_text() == record
 
 
+@pytest.mark.parametrize("record, found", [
+    ("garbage", "is not a study record (JSONDecodeError)"), ("[1, 2]", "a JSON list, not an object"), ('{"config": 3}', "holds no study configuration"),
+])
+def test_a_report_of_a_corrupt_study_record_is_refused_and_writes_nothing(tmp_path, capsys, record, found):
+    (tmp_path / "study").mkdir()
+    (tmp_path / "study" / "study.json").write_text(record)
+    line = one_line(in_process(capsys, "study", "--report-only", tmp_path / "study"))
+    assert line.startswith("optigait study: error: --report-only: ") and found in line, line
+    assert [p.name for p in (tmp_path / "study").iterdir()] == ["study.json"]
+
+
 @pytest.mark.parametrize("argv", [["study"], ["sweep", "--speeds", "1.0,1.2"], ["landscape", "--starts", "2"]])
 def test_a_second_study_into_one_out_is_refused_before_any_worker(tmp_path, capsys, no_solve, argv):
     with held_elsewhere(tmp_path / "study"):
