@@ -149,8 +149,8 @@ def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, op
         angles = {label: (name, values) for label, (name, _, values) in ours.items() if name in ANGLES}
         check_angle_units(str(f), angles, degrees, Path(f).suffix.lower() in MOT_SUFFIXES)
         for label, (name, sign, values) in ours.items():
-            if name in ("grf_y_r", "grf_y_l"):
-                check_grf_units(str(f), label, values, body_weight)
+            if name in ("grf_y_r", "grf_y_l"):  # signed as the [map] says: a lab's downward force flipped
+                check_grf_units(str(f), label, name, sign * values, body_weight)
             stem = name[:-3] if name.endswith("_sd") else name
             scale = np.pi / 180.0 if degrees and stem in ANGLES else 1.0
             scale /= body_weight if stem in GRFS else 1.0

@@ -3,10 +3,13 @@ in the declared unit, each naming the column and the unit the values look like.
 
 Both mix-ups were accepted or refused with a wrong hint before: a vertical GRF given in body
 weights where newtons are expected tracked to a fit of 12 SD (exit status 0), and degrees under
-a header saying radians were taken for a sign flip.
+a header saying radians were taken for a sign flip. A GRF in newtons is no unit error whatever
+the subject weighs: it was refused for a 30 kg subject (0.44 of the model's body weight).
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 
@@ -26,6 +29,13 @@ FOOT_GRF_MAX_BW = 3.0
 # A foot's vertical GRF peaks at 1.0-1.2 body weights in walking (Winter 2009): a cycle whose
 # peak stays below half the body weight is not a walking foot's in newtons.
 GRF_PEAK_LEAST_BW = 0.5
+# The lightest person the model's ranges allow: 12 kg, a 3-year-old (the packaged parameter
+# file's [segments.range], Winter 2009 over 12-200 kg), weighed on Earth, where force plates are.
+LIGHTEST_BODY_MASS = 12.0  # kg
+EARTH_GRAVITY = 9.80665  # m/s^2, standard gravity
+# A walking foot's vertical GRF in newtons peaks above this for anyone the ranges allow (59 N):
+# a peak below it in the file's numbers is no person's force in newtons.
+LEAST_PEAK_NEWTONS = GRF_PEAK_LEAST_BW * LIGHTEST_BODY_MASS * EARTH_GRAVITY
 
 
 def check_angle_units(where: str, columns: dict[str, tuple[str, np.ndarray]], degrees: bool, mot: bool) -> None:
@@ -46,13 +56,21 @@ def check_angle_units(where: str, columns: dict[str, tuple[str, np.ndarray]], de
                             f"(the knee flexes at most {largest[label]:.2f}): write {fix}")
 
 
-def check_grf_units(where: str, label: str, values: np.ndarray, body_weight: float) -> None:
-    """``values``: a vertical GRF column as the file holds it (newtons expected)."""
+def check_grf_units(where: str, label: str, signal: str, values: np.ndarray, body_weight: float) -> None:
+    """``values``: the vertical GRF ``signal`` of column ``label``, in the file's numbers with the
+    [map]'s sign applied (newtons expected, upward positive). Refused where no person's foot could
+    give it in newtons; a peak in newtons far from ``body_weight`` (the model's) is warned about."""
     peak = float(np.max(values))
-    if peak / body_weight >= GRF_PEAK_LEAST_BW:
-        return
-    if 0.0 < peak <= FOOT_GRF_MAX_BW:
-        raise GaitDataError(f"{where}: {label}: the vertical GRF peaks at {peak:.2f}, where the model's body weight is "
-                            f"{body_weight:.0f} N: it looks like body weights; give newtons")
-    raise GaitDataError(f"{where}: {label}: the vertical GRF peaks at {peak / body_weight:.2f} body weights ({peak:.3g} N), "
-                        "a walking foot's at 1.0-1.2: give newtons, over a cycle that holds this foot's stance")
+    said = f"{where}: {label}: the vertical GRF peaks at"
+    if peak <= 0.0:
+        raise GaitDataError(f"{said} {peak:.3g}: upward is positive; a leading minus in the [map] flips a column "
+                            f'(e.g. {label} = "-{signal}")')
+    if peak <= FOOT_GRF_MAX_BW:
+        raise GaitDataError(f"{said} {peak:.2f}: it looks like body weights or kN; give newtons")
+    if peak < LEAST_PEAK_NEWTONS:
+        raise GaitDataError(f"{said} {peak:.3g}, less than a walking foot's of the lightest person the model allows "
+                            f"({LEAST_PEAK_NEWTONS:.0f} N at {LIGHTEST_BODY_MASS:g} kg): give newtons, over a cycle that holds this foot's stance")
+    if not GRF_PEAK_LEAST_BW <= peak / body_weight <= FOOT_GRF_MAX_BW:
+        warnings.warn(f"{said} {peak / body_weight:.2f} of the model's body weight ({peak:.0f} N of {body_weight:.0f} N), "
+                      "a walking foot's at 1.0-1.2: body.mass_scale = the subject's weight / the model's (--set, a variant) "
+                      "fits the model to a subject of another weight", stacklevel=4)

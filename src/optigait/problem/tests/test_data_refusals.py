@@ -78,13 +78,50 @@ def test_a_csv_that_starts_with_a_byte_order_mark_is_read(tmp_path):
         np.testing.assert_array_equal(marked.mean[s], plain.mean[s])
 
 
-def test_a_vertical_grf_in_body_weights_is_refused_asking_for_newtons(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize("divisor, peak", [(BW, r"1\.\d\d"), (1000.0, r"0\.\d\d")])
+def test_a_vertical_grf_in_body_weights_or_kilonewtons_is_refused_asking_for_newtons(tmp_path, capsys, monkeypatch, divisor, peak):
     cols = _cycle()
-    cols["grf_y_r"] = cols["grf_y_r"] / BW  # the file's numbers are body weights
+    cols["grf_y_r"] = cols["grf_y_r"] / divisor  # the file's numbers are body weights or kN
     path = write_mot(tmp_path / "bw.mot", cols, True)
     line = _refused_on_the_command_line(capsys, tmp_path, monkeypatch, "--data", path)
-    assert re.search(r"bw\.mot: grf_y_r: the vertical GRF peaks at 1\.\d\d, where the model's body weight is 736 N: "
-                     r"it looks like body weights; give newtons$", line), line
+    assert re.search(rf"bw\.mot: grf_y_r: the vertical GRF peaks at {peak}: it looks like body weights or kN; give newtons$", line), line
+
+
+def _downward(tmp_path):
+    """Winter's cycle as a lab exports it: the vertical force downward (negative), in column Fz."""
+    cols = _cycle()
+    cols["Fz"] = -cols.pop("grf_y_r")
+    return write_mot(tmp_path / "lab.mot", cols, True)
+
+
+def test_a_downward_grf_flipped_by_the_map_is_read_as_upward(tmp_path):
+    toml = tmp_path / "map.toml"
+    toml.write_text('[map]\nFz = "-grf_y_r"\n')
+    data = read_gait_data([_downward(tmp_path)], BW, toml)
+    np.testing.assert_allclose(data.mean["grf_y_r"].max(), _cycle()["grf_y_r"].max() / BW)
+    assert data.columns["grf_y_r"] == "-Fz"
+
+
+def test_a_downward_grf_not_flipped_is_refused_pointing_at_the_maps_minus(tmp_path):
+    toml = tmp_path / "map.toml"
+    toml.write_text('[map]\nFz = "grf_y_r"\n')
+    with pytest.raises(GaitDataError, match=r'lab\.mot: Fz: the vertical GRF peaks at -?0: upward is positive; .*Fz = "-grf_y_r"'):
+        read_gait_data([_downward(tmp_path)], BW, toml)
+
+
+def test_a_light_subjects_grf_in_newtons_is_read_with_a_warning_naming_the_mass_scale(tmp_path):
+    cols = _cycle()
+    cols["grf_y_r"] = cols["grf_y_r"] * 30.0 / 75.0  # a 30 kg subject's, in newtons
+    with pytest.warns(UserWarning, match=r"peaks at 0\.44 of the model's body weight \(321 N of 736 N\).*body\.mass_scale"):
+        data = read_gait_data([write_mot(tmp_path / "child.mot", cols, True)], BW)
+    np.testing.assert_allclose(data.mean["grf_y_r"].max(), 0.4 * _cycle()["grf_y_r"].max() / BW)
+
+
+def test_a_grf_no_person_gives_in_newtons_is_refused_naming_the_lightest(tmp_path):
+    cols = _cycle()
+    cols["grf_y_r"] = cols["grf_y_r"] / 20.0  # peaks at 40: neither body weights nor anyone's newtons
+    with pytest.raises(GaitDataError, match=r"grf_y_r: the vertical GRF peaks at 40\.1, less than .* \(59 N at 12 kg\)"):
+        read_gait_data([write_mot(tmp_path / "small.mot", cols, True)], BW)
 
 
 @pytest.mark.parametrize("suffix", [".mot", ".csv"])
