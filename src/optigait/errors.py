@@ -4,6 +4,8 @@ study file or in Python)."""
 
 from __future__ import annotations
 
+import re
+
 # Python name -> command-line spelling, where the flag is not "--" + the name with "-" for "_"
 _CLI = {"set": "--set", "params": "--params", "folder": "DIR", "data": "--data", "map": "--map", "config": "--config"}
 
@@ -65,3 +67,23 @@ def shown(value) -> str:
         return f"{value!r}"
     kinds = {str: "a string", list: "a list", dict: "a table"}
     return next((word for kind, word in kinds.items() if isinstance(value, kind)), f"a {type(value).__name__}")
+
+
+# What a message may quote of a key (or a name) read from a user's file: the characters of
+# optigait's own parameter paths and names, and as short as they are (the longest path,
+# metabolics.fast_twitch.tibialis_ant, has 35). A line of /etc/passwd has ':' and '/'.
+_KEY = re.compile(r"[a-z0-9_.]{1,64}")
+NOT_SHOWN = "<key not shown>"
+
+
+def shown_key(key) -> str:
+    """A key (or a name) read from a user's file, as a message may show it: itself where it
+    looks like a parameter path or one of optigait's names, else ``NOT_SHOWN``; the message's
+    field says where it is."""
+    return key if isinstance(key, str) and _KEY.fullmatch(key) else NOT_SHOWN
+
+
+def got(value) -> str:
+    """", got <value>" for a message that says which words a value must be: a string is not
+    quoted (it is a word, only not one of them), anything else is shown by ``shown``."""
+    return "" if isinstance(value, str) else f", got {shown(value)}"

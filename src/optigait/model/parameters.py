@@ -19,7 +19,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError, shown
+from ..errors import InputError, shown, shown_key
 from .units import to_si
 
 SIDES = ("r", "l")
@@ -367,7 +367,7 @@ def _read_row(row: Any, dims: dict[str, str], units: dict, path: str) -> dict[st
         raise ParameterError(f"field '{path}': must be a table of {', '.join(dims)}")
     for key in row:
         if key not in dims:
-            raise ParameterError(f"field '{path}.{key}': unknown field (allowed: {', '.join(dims)})")
+            raise ParameterError(f"field '{path}.{shown_key(key)}': unknown field (allowed: {', '.join(dims)})")
     out = {}
     for key, dim in dims.items():
         if key not in row:
@@ -381,7 +381,7 @@ def _convert(value: float, units: dict, key: str, dim: str, path: str) -> float:
     if key not in units:
         raise ParameterError(f"field '{table}.units.{key}': missing (the unit of {key})")
     try:
-        return to_si(value, str(units[key]), dim)
+        return to_si(value, str(units[key]), dim, quote=False)
     except ValueError as exc:
         raise ParameterError(f"field '{table}.units.{key}': {exc}") from None
 
@@ -408,7 +408,7 @@ def parameters_from_dict(doc: dict, origin: str = "<dict>", expert: bool = False
     if not isinstance(grav, dict) or "value" not in grav or "unit" not in grav:
         raise ParameterError("field 'environment.gravity': missing (write { value = 9.81, unit = \"m/s^2\" })")
     try:
-        gravity = to_si(_number(grav["value"], "environment.gravity.value"), str(grav["unit"]), "acceleration")
+        gravity = to_si(_number(grav["value"], "environment.gravity.value"), str(grav["unit"]), "acceleration", quote=False)
     except ValueError as exc:
         raise ParameterError(f"field 'environment.gravity.unit': {exc}") from None
 
@@ -477,7 +477,7 @@ def _records(doc: dict, key: str, names: tuple[str, ...], dims: dict[str, str], 
 def _no_unknown(tab: dict, known: tuple[str, ...], name: str, what: str) -> None:
     for key in tab:
         if key not in known and key not in _NOT_VALUES:
-            raise ParameterError(f"field '{name}.{key}': unknown {what} (allowed: {', '.join(known)})")
+            raise ParameterError(f"field '{name}.{shown_key(key)}': unknown {what} (allowed: {', '.join(known)})")
 
 
 def _positive(value: float, path: str) -> None:
@@ -526,7 +526,7 @@ def validate(p: Parameters, human: bool = True) -> None:
     for key in ("stiffness", "friction_velocity", "penetration_smoothing", "tension_smoothing"):
         _positive(getattr(c, key), f"contact.{key}")
     if c.tension not in TENSION_LAWS:
-        raise ParameterError(f"field 'contact.tension': unknown law {c.tension!r} (allowed: {', '.join(TENSION_LAWS)})")
+        raise ParameterError(f"field 'contact.tension': unknown law (allowed: {', '.join(TENSION_LAWS)})")
     for key in ("damping", "friction_coefficient"):
         _nonnegative(getattr(c, key), f"contact.{key}")
     if not c.toe_x > c.heel_x:
@@ -552,7 +552,7 @@ def _validate_interventions(p: Parameters) -> None:
     for key in ("paralysed", "removed"):
         for m in getattr(p, key):
             if m not in p.muscle_names:
-                raise ParameterError(f"field '{key}': unknown muscle {m!r} (allowed: {', '.join(p.muscle_names)})")
+                raise ParameterError(f"field '{key}': unknown muscle {shown_key(m)} (allowed: {', '.join(p.muscle_names)})")
 
 
 def _validate_metabolics(e: Metabolics) -> None:
@@ -616,6 +616,8 @@ def parameters_from_record(record: dict, origin: str = "<record>") -> Parameters
             source=origin,
         )
     except (KeyError, TypeError, AttributeError) as exc:
-        raise ParameterError(f"{origin}: not a complete parameter record ({type(exc).__name__}: {exc})") from None
+        # a KeyError's key is a field the record lacks; other errors' words may quote the file's keys
+        missing = f": {shown_key(exc.args[0])} missing" if isinstance(exc, KeyError) and exc.args else ""
+        raise ParameterError(f"{origin}: not a complete parameter record ({type(exc).__name__}{missing})") from None
     validate(params, human=False)  # what was solved: a folder made before the ranges existed still loads
     return params

@@ -49,9 +49,12 @@ def units_of(dimension: str) -> list[str]:
     return [u for u, (d, _) in _UNITS.items() if d == dimension]
 
 
-def to_si(value: float, unit: str, dimension: str) -> float:
-    """Convert ``value`` in ``unit`` to SI; ValueError if the unit is not of ``dimension``."""
+def to_si(value: float, unit: str, dimension: str, quote: bool = True) -> float:
+    """Convert ``value`` in ``unit`` to SI; ValueError if the unit is not of ``dimension``.
+    ``quote``: the message may quote the unit (typed on the command line), not one read from a
+    user's file (errors.shown)."""
     if unit not in _UNITS or _UNITS[unit][0] != dimension:
         allowed = ", ".join(repr(u) for u in units_of(dimension))
-        raise ValueError(f"unit {unit!r} is not a unit of {dimension} (allowed: {allowed})")
+        said = f"unit {unit!r}" if quote else "the unit"
+        raise ValueError(f"{said} is not a unit of {dimension} (allowed: {allowed})")
     return value * _UNITS[unit][1]

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import shown
+from ..errors import NOT_SHOWN, shown, shown_key
 from .interventions import DEVICE_DIMS, FLAGS, scale_body, set_device, set_flag, set_record
 from .parameters import (
     _CONTACT_DIMS,
@@ -155,9 +155,14 @@ def _dims(path: str) -> tuple[str, str]:
 def parse_override(path: str, raw: Any, quote: bool = True) -> Override:
     """``path`` and a value as written (``"0 deg"``, ``"x0.5"``, ``2``) -> Override in SI.
     ``quote``: a bad value may be quoted in the message (one typed on the command line), not one
-    read from a file (errors.shown)."""
+    read from a file (errors.shown), nor a key of a file unless it looks like a parameter path."""
     path = path.strip()
-    dim, _ = _dims(path)
+    try:
+        dim, _ = _dims(path)
+    except ParameterError:
+        if quote or shown_key(path) == path:
+            raise
+        raise ParameterError(f"{NOT_SHOWN}: not a parameter path (allowed: {_ALLOWED})") from None
     if dim in ("flag", "joint", "factor", "law"):
         return _parse_word(path, dim, raw, quote)
     text = str(raw).strip() if not isinstance(raw, bool) else None
@@ -185,7 +190,7 @@ def parse_override(path: str, raw: Any, quote: bool = True) -> Override:
             raise ParameterError(f"{path}: give a unit (allowed: {', '.join(units_of(dim))}) or a factor x<number>")
         unit = "1"
     try:
-        return Override(path, text, value=to_si(number, unit, dim))
+        return Override(path, text, value=to_si(number, unit, dim, quote))
     except ValueError as exc:
         raise ParameterError(f"{path}: {exc}") from None
 

@@ -192,6 +192,10 @@ def test_a_cost_file_whose_data_is_a_private_file_never_shows_its_content(tmp_pa
     (f'name = "v"\n[set]\n"joints.knee.phi_max" = "{SECRET}"\n', "joints.knee.phi_max: cannot read the value"),
     (f'name = "v"\n[set]\n"contact.tension" = "{SECRET}"\n', "contact.tension: unknown law (allowed"),
     (f'name = "{SECRET}"\n', ".name: must be a name of letters"),
+    (f'name = "v"\n[set]\n"{SECRET}" = "1 deg"\n', "v.toml: <key not shown>: not a parameter path (allowed"),
+    (f'name = "v"\n[set]\n"muscles.{SECRET}.f_max" = "x2"\n', "v.toml: <key not shown>: not a parameter path (allowed"),
+    (f'name = "v"\n[devices."{SECRET}"]\nstiffness = "1 N*m/rad"\n', "v.toml: <key not shown>: not a parameter path (allowed"),
+    (f'name = "v"\n[set]\n"joints.knee.phi_max" = "1 {SECRET}"\n', "joints.knee.phi_max: the unit is not a unit of angle (allowed"),
 ])
 def test_a_variant_files_bad_values_are_named_not_quoted(tmp_path, capsys, monkeypatch, text, field):
     variant = tmp_path / "v.toml"
