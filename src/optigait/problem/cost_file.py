@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from ..errors import shown
+from ..errors import shown, shown_key
 from ..model import Model
 from .costs import MAX_WEIGHT_RATIO, WEIGHT_RANGE, Cost, CostError, CostTerm, Effort, Metabolic, Tracking
 from .gait_data import TRACKED
@@ -116,7 +116,7 @@ def _value(key: str, spec: Key, value, where: str, base: Path | None):
     if spec.kind == "numbers":
         if not isinstance(value, dict) or not value:
             raise bad("a table of names and numbers")
-        return {str(k): _value(f"{key}.{k}", Key(k, "number", OPTIONAL, ""), v, where, base) for k, v in value.items()}
+        return {str(k): _value(f"{key}.{shown_key(k)}", Key(k, "number", OPTIONAL, ""), v, where, base) for k, v in value.items()}
     def relative(file: str) -> str:  # a file named in a cost file lies beside it
         return str(base / file) if base is not None and not Path(file).is_absolute() else file
 
@@ -143,7 +143,7 @@ def term_from_table(table: dict, model: Model, where: str = "", base: Path | Non
     keys = {**COMMON, **spec.keys}
     for k in table:
         if k not in keys:
-            raise CostError(f"{where}{k}: unknown key of {kind} terms (allowed: {', '.join(keys)})")
+            raise CostError(f"{where}{shown_key(k)}: unknown key of {kind} terms (allowed: {', '.join(keys)})")
     values = {}
     for k, s in keys.items():
         if k == "type":
@@ -200,7 +200,7 @@ def cost_from_table(table: dict, model: Model, where: str = "", base: Path | Non
     ``source`` (the file) and the table's own ``source`` (the reference)."""
     for k in table:
         if k not in COST_KEYS:
-            raise CostError(f"{where}{k}: unknown key (allowed: {', '.join(COST_KEYS)})")
+            raise CostError(f"{where}{shown_key(k)}: unknown key (allowed: {', '.join(COST_KEYS)})")
     name = table.get("name")
     if not isinstance(name, str) or not name.strip():
         raise CostError(f"{where}name: missing (a cost needs a name, e.g. name = \"effort and smoothness\")")

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, got, shown
 from ..model import Model
 from ..settings import TRACKING_EFFORT_WEIGHT
 from .gait_data import ANGLE_SIGNALS, GRF_SIGNALS, TRACKED, GaitData
@@ -124,11 +124,11 @@ class Effort(CostTerm):
 
     def __post_init__(self):
         if isinstance(self.exponent, bool) or not (isinstance(self.exponent, (int, float)) and np.isfinite(self.exponent) and self.exponent > 0):
-            raise CostError(f"p: must be a number > 0, got {self.exponent!r}")
+            raise CostError(f"p: must be a number > 0, got {shown(self.exponent)}")
         if self.weighting not in WEIGHTINGS:
-            raise CostError(f"weighting: must be one of {', '.join(WEIGHTINGS)}, got {self.weighting!r}")
+            raise CostError(f"weighting: must be one of {', '.join(WEIGHTINGS)}{got(self.weighting)}")
         if self.signal not in EFFORT_SIGNALS:
-            raise CostError(f"signal: must be one of {', '.join(EFFORT_SIGNALS)}, got {self.signal!r}")
+            raise CostError(f"signal: must be one of {', '.join(EFFORT_SIGNALS)}{got(self.signal)}")
 
     def muscle_weights(self, model: Model) -> np.ndarray:
         if self.weighting == "unit":
@@ -334,7 +334,7 @@ class Cost:
         names = [t.name for t in self.terms]
         for i, n in enumerate(names):
             if n in names[:i]:  # the repeat is the one to rename
-                raise CostError(f"terms[{i}].name: {n!r} is given {names.count(n)} times (give each term of one type its own name)")
+                raise CostError(f"terms[{i}].name: given {names.count(n)} times, as terms[{names.index(n)}].name too (give each term of one type its own name)")
 
     def check(self, model: Model) -> None:
         """Raise CostError where ``model`` cannot provide a term (device_work without a device)."""

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..settings import FIELD
-from ..errors import shown
+from ..errors import shown, shown_key
 from .data_units import check_angle_units, check_grf_units
 from .gait_data import ANGLES, CYCLE_SAMPLES_KEPT, GRFS, OPTIONAL, REQUIRED, TRUNK, GaitData, GaitDataError
 
@@ -120,7 +120,7 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
         raise GaitDataError(f"{path}: [map] values must be our signal names as strings, e.g. hip_flexion_r = \"hip_r\"")
     unknown = set(opts) - set(DATA_KEYS)
     if unknown:
-        raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: {', '.join(DATA_KEYS)})")
+        raise GaitDataError(f"{path}: [data] {shown_key(sorted(unknown)[0])}: unknown field (allowed: {', '.join(DATA_KEYS)})")
     if opts.get("angles", "rad") not in ANGLE_UNITS:
         raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}")
     return mapping, opts

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from ..errors import got, shown, shown_key
 from ..model import Model
 from ..model.skeleton import COORDINATES, JOINTS
 from .costs import CostError, CostTerm, RateTerm, non_default
@@ -35,9 +36,9 @@ def _names(value, allowed: tuple[str, ...], key: str) -> tuple[str, ...]:
     names = (value,) if isinstance(value, str) else tuple(value)
     if not names:
         raise CostError(f"{key}: at least one is needed (allowed: {', '.join(allowed)})")
-    for n in names:
+    for i, n in enumerate(names):
         if n not in allowed:
-            raise CostError(f"{key}: unknown {n!r} (allowed: {', '.join(allowed)})")
+            raise CostError(f"{key if isinstance(value, str) else f'{key}[{i}]'}: unknown{got(n)} (allowed: {', '.join(allowed)})")
     if len(set(names)) < len(names):
         raise CostError(f"{key}: each once, got {', '.join(names)}")
     return names
@@ -59,9 +60,9 @@ class Accelerations(RateTerm):
         self.coordinates = _names(self.coordinates, COORDINATES, "coordinates")
         for c, v in (self.scales or {}).items():
             if c not in self.coordinates:
-                raise CostError(f"scales: {c!r} is not one of the coordinates ({', '.join(self.coordinates)})")
+                raise CostError(f"scales.{shown_key(c)}: not one of the coordinates ({', '.join(self.coordinates)})")
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
-                raise CostError(f"scales: {c} must be a number > 0, got {v!r}")
+                raise CostError(f"scales.{c}: must be a number > 0, got {shown(v)}")
 
     @property
     def base_unit(self) -> str:
@@ -146,7 +147,7 @@ class DeviceWork(CostTerm):
 
     def __post_init__(self):
         if self.part not in DEVICE_WORK_PARTS:
-            raise CostError(f"part: must be one of {', '.join(DEVICE_WORK_PARTS)}, got {self.part!r}")
+            raise CostError(f"part: must be one of {', '.join(DEVICE_WORK_PARTS)}{got(self.part)}")
 
     def check(self, model: Model) -> None:
         if not model.params.devices:

@@ -56,7 +56,7 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from ..errors import InputError, shown
+from ..errors import InputError, shown, shown_key
 from ..model import Model, ParameterError, load_parameters
 from ..model.variants import BASELINE, Variant, one_sided_entries, variant_from_dict
 from ..problem.gait import choose_cycle
@@ -328,7 +328,7 @@ def _costs(entries, base: Path | None) -> tuple[tuple, tuple[dict, ...]]:
             raise StudyConfigError(f"costs[{i}]: must be a name or a table with {', '.join(WEIGHTED_KEYS[:4])}")
         for key in entry:
             if key not in WEIGHTED_KEYS:
-                raise StudyConfigError(f"costs[{i}].{key}: unknown key (allowed: {', '.join(WEIGHTED_KEYS[:4])})")
+                raise StudyConfigError(f"costs[{i}].{shown_key(key)}: unknown key (allowed: {', '.join(WEIGHTED_KEYS[:4])})")
         if "terms" not in entry and "file" in entry:
             if set(entry) - {"file", "base"}:
                 raise StudyConfigError(f"costs[{i}].file: alone (the file holds the name and terms)")
@@ -354,7 +354,7 @@ def config_from_dict(doc: dict, base: Path | None = None) -> StudyConfig:
     """``base``: the folder of the study file, which the cost files it names are relative to."""
     for key in doc:
         if key not in ALLOWED_KEYS and key not in SETTING_KEYS:
-            raise StudyConfigError(f"{key}: unknown key (allowed: {', '.join(ALLOWED_KEYS)})")
+            raise StudyConfigError(f"{shown_key(key)}: unknown key (allowed: {', '.join(ALLOWED_KEYS)})")
     kw = dict(doc)
     if "costs" in kw:
         kw["costs"], kw["weighted"] = _costs(kw["costs"], base)
@@ -368,7 +368,7 @@ def config_from_dict(doc: dict, base: Path | None = None) -> StudyConfig:
             raise StudyConfigError(f"custom[{i}]: must be a table with {', '.join(CUSTOM_KEYS)}")
         for key in c:
             if key not in CUSTOM_KEYS:
-                raise StudyConfigError(f"custom[{i}].{key}: unknown key (allowed: {', '.join(CUSTOM_KEYS)})")
+                raise StudyConfigError(f"custom[{i}].{shown_key(key)}: unknown key (allowed: {', '.join(CUSTOM_KEYS)})")
         if "name" not in c or "p" not in c:
             raise StudyConfigError(f"custom[{i}]: needs name and p")
         customs.append(CustomCost(str(c["name"]), c["p"], c.get("weighting", "unit")))
