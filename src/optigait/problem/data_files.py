@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..settings import FIELD
-from ..errors import shown
+from ..errors import shown, shown_key
 from .data_units import check_angle_units, check_grf_units
 from .gait_data import ANGLES, CYCLE_SAMPLES_KEPT, GRFS, OPTIONAL, REQUIRED, TRUNK, GaitData, GaitDataError
 
@@ -120,7 +120,7 @@ def _options(map_file: str | Path | None) -> tuple[dict[str, str], dict]:
         raise GaitDataError(f"{path}: [map] values must be our signal names as strings, e.g. hip_flexion_r = \"hip_r\"")
     unknown = set(opts) - set(DATA_KEYS)
     if unknown:
-        raise GaitDataError(f"{path}: [data] {sorted(unknown)[0]}: unknown field (allowed: {', '.join(DATA_KEYS)})")
+        raise GaitDataError(f"{path}: [data] {shown_key(sorted(unknown)[0])}: unknown field (allowed: {', '.join(DATA_KEYS)})")
     if opts.get("angles", "rad") not in ANGLE_UNITS:
         raise GaitDataError(f"{path}: [data] angles: must be one of {', '.join(ANGLE_UNITS)}")
     return mapping, opts
@@ -149,8 +149,8 @@ def _read_columns(files: list[str | Path], body_weight: float, mapping: dict, op
         angles = {label: (name, values) for label, (name, _, values) in ours.items() if name in ANGLES}
         check_angle_units(str(f), angles, degrees, Path(f).suffix.lower() in MOT_SUFFIXES)
         for label, (name, sign, values) in ours.items():
-            if name in ("grf_y_r", "grf_y_l"):
-                check_grf_units(str(f), label, values, body_weight)
+            if name in ("grf_y_r", "grf_y_l"):  # signed as the [map] says: a lab's downward force flipped
+                check_grf_units(str(f), label, name, sign * values, body_weight)
             stem = name[:-3] if name.endswith("_sd") else name
             scale = np.pi / 180.0 if degrees and stem in ANGLES else 1.0
             scale /= body_weight if stem in GRFS else 1.0
