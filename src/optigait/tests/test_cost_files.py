@@ -27,8 +27,8 @@ weight = 1e-5
 
 
 # J2 (and this cost) on 10 intervals has a flight phase and ends on the 0.9 s duration bound:
-# the verdict calls it implausible (exit 3); on 11 intervals it walks
-INTERVALS = 11
+# the verdict calls it implausible (exit 3); on 12 intervals it walks (as the examples do)
+INTERVALS = 12
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,9 @@ import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 # the examples' own default is the paper's 50; J2 on 10 intervals has a flight phase and ends on the
-# 0.9 s duration bound (implausible: the intervention example's baseline would be refused), on 11 it walks
-INTERVALS = "11"
+# 0.9 s duration bound (implausible: the intervention example's baseline would be refused); on 12 it walks in
+# 76 iterations (193 on 11)
+INTERVALS = "12"
 
 
 @pytest.fixture(scope="module")

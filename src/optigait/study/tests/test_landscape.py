@@ -67,7 +67,9 @@ def test_grouping_separates_different_gaits_of_equal_objective_and_joins_the_sam
     assert len(group([_solve(model, sol, 1.0), _solve(model, sol, 1.01)])) == 2
 
 
-LANDSCAPE = 'intervals = 10\ntolerance = 1e-4\nmax_iterations = 400\ncosts = ["J2"]\nguesses = ["tracking"]\nstarts = 2\nseed = 5\n'
+# 12 intervals: every solve converges and is plausible (on 10 J2 has a flight phase and ends on
+# the duration bound, 343 iterations), and the two runs take 13 s instead of 16
+LANDSCAPE = 'intervals = 12\ntolerance = 1e-4\nmax_iterations = 400\ncosts = ["J2"]\nguesses = ["tracking"]\nstarts = 2\nseed = 5\n'
 
 
 def _run(folder, model):
