@@ -209,3 +209,13 @@ def test_bad_tracking_data_is_one_line_before_any_solve(tmp_path, change, words,
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("optigait track: error: --data:") and words in lines[0]
     assert not out.exists()
+
+
+def test_readmes_exit_status_table_names_every_status_and_verifys_not_consistent():
+    from optigait.cli import IMPLAUSIBLE
+
+    readme = (Path(__file__).resolve().parents[3] / "README.md").read_text()
+    table = readme[readme.index("Exit statuses:"):].split("\n\n")[1]
+    rows = {int(m.group(1)): m.group(2) for m in re.finditer(r"^\| (\d+) \| (.*) \|$", table, re.M)}
+    assert set(rows) == {0, 1, 2, IMPLAUSIBLE, 130}
+    assert "`verify`: NOT CONSISTENT" in rows[1]  # verify's status 1 was missing from the table
