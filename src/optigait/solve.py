@@ -37,9 +37,10 @@ DEFAULT_IPOPT = {
 # start): MUMPS's scaling computed afresh at every factorisation. Under IPOPT's default
 # (mumps_scaling = 77) such starts spend most of their time in fill explosions of the KKT
 # factorisation (CHANGELOG, lever 20): tracking of Winter's data on 25 intervals 220 iterations
-# in 29.2 s, 20.6 s of it in the linear solver; with 7, 252 iterations in 10.3 s (2.8 s) to the
-# same optimum (objective 4.6e-12 apart); on 15 intervals 400 iterations in 43.9 s against 8.6 s
-# (bench/far_start.py). Near an optimum it only changes the paths and saves nothing (lever 20),
+# in 36.7 s, 21.2 s of it in the linear solver; with 7, 252 iterations in 9.6 s (2.9 s) to the
+# same optimum (objective 3e-12 apart); on 15 intervals 400 iterations in 33.5 s against 10.7 s
+# (bench/far_start.py, bench/results/2026-12-22-far-start-*). Near an optimum it only changes the
+# paths and saves nothing (lever 20),
 # so the predictions from a guess keep IPOPT's default.
 FAR_START_IPOPT = {"mumps_scaling": 7}
 

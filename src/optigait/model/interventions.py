@@ -84,7 +84,6 @@ def check_devices(params: Parameters) -> None:
                 raise ParameterError(f"field 'devices.{name}.{key}': {problem}")
 
 
-
 def set_device(params: Parameters, name: str, key: str, new_value) -> Parameters:
     """A device field; the device is made on first mention (all numbers 0), at the joint its
     name says (``afo_r``: ankle_r) until ``joint`` says otherwise."""

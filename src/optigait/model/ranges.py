@@ -39,7 +39,7 @@ class Range:
                 f"({self.source}); expert mode lifts it")
 
 
-_TABLES = ("environment", "segments", "joints", "muscle_model", "muscles", "contact", "metabolics")
+_TABLES = tuple(TABLE_DIMS)  # every table of the parameter file, each with its range table
 _RECORD_TABLES = ("segments", "joints", "muscles")
 
 

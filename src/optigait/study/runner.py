@@ -83,12 +83,10 @@ def check_scheduler(scheduler: str) -> None:
         raise StudyError(f"scheduler: cannot reach {scheduler} ({type(exc).__name__})") from None
 
 
-
-
 def check_workers(workers: int | None) -> None:
     """Raise StudyError unless ``workers`` (None: one per core) is a count a local cluster can start."""
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS):
-        raise StudyError(f"workers: must be a whole number in [1, {MAX_WORKERS}] (local worker processes, 150-200 MB each), got {workers!r}")
+        raise StudyError("workers", f"must be a whole number in [1, {MAX_WORKERS}] (local worker processes, 150-200 MB each), got {workers!r}")
 
 
 def _client(scheduler: str | None, workers: int | None):
